@@ -1,0 +1,1 @@
+//! Geodesic paths as polylines on the surface (in progress).

@@ -1,0 +1,1 @@
+//! Landmark file formats (in progress).

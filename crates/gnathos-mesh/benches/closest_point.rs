@@ -17,7 +17,11 @@ fn sphere(n: usize) -> TriMesh {
         let th = std::f64::consts::PI * i as f64 / rings as f64;
         for j in 0..segs {
             let ph = 2.0 * std::f64::consts::PI * j as f64 / segs as f64;
-            pos.push([50.0 * th.sin() * ph.cos(), 50.0 * th.sin() * ph.sin(), 50.0 * th.cos()]);
+            pos.push([
+                50.0 * th.sin() * ph.cos(),
+                50.0 * th.sin() * ph.sin(),
+                50.0 * th.cos(),
+            ]);
         }
     }
     pos.push([0.0, 0.0, -50.0]);
@@ -41,7 +45,9 @@ fn queries(n: usize) -> Vec<Point3<f64>> {
     // Deterministic points in a shell around the sphere (LCG).
     let mut s = 0x2545F4914F6CDD1Du64;
     let mut r = || {
-        s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        s = s
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         (s >> 11) as f64 / (1u64 << 53) as f64
     };
     (0..n)

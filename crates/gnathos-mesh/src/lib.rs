@@ -26,6 +26,7 @@ pub mod measures;
 mod mesh;
 pub mod repair;
 pub mod spatial;
+pub mod summary;
 pub mod surface_point;
 pub mod topology;
 
@@ -36,5 +37,6 @@ pub use mesh::{MeshError, ScalarField, TriMesh};
 pub use nalgebra;
 pub use repair::RepairReport;
 pub use spatial::{Bvh, ClosestPoint};
+pub use summary::MeshSummary;
 pub use surface_point::SurfacePoint;
 pub use topology::{Component, Topology, NO_COMPONENT};

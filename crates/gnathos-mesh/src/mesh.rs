@@ -146,7 +146,10 @@ impl TriMesh {
     /// Builds a mesh from flat `[x, y, z]` arrays (convenience for tests and readers).
     pub fn from_arrays(positions: &[[f64; 3]], faces: &[[u32; 3]]) -> Result<Self, MeshError> {
         Self::new(
-            positions.iter().map(|p| Point3::new(p[0], p[1], p[2])).collect(),
+            positions
+                .iter()
+                .map(|p| Point3::new(p[0], p[1], p[2]))
+                .collect(),
             faces.to_vec(),
         )
     }

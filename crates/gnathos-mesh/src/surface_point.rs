@@ -38,8 +38,6 @@ impl SurfacePoint {
     /// The mesh vertex this point coincides with (a weight within `eps` of 1), if any.
     pub fn as_vertex(&self, mesh: &TriMesh, eps: f64) -> Option<u32> {
         let f = mesh.faces()[self.face as usize];
-        (0..3)
-            .find(|&i| self.bary[i] >= 1.0 - eps)
-            .map(|i| f[i])
+        (0..3).find(|&i| self.bary[i] >= 1.0 - eps).map(|i| f[i])
     }
 }

@@ -391,7 +391,11 @@ impl Topology {
 /// Follows boundary edges into closed loops. Where a vertex has more than two boundary
 /// edges (a non-manifold pinch) the walk takes the lowest unused edge, which still
 /// partitions every boundary edge into exactly one loop.
-fn trace_boundary_loops(vertex_count: usize, edges: &[[u32; 2]], boundary: &[u32]) -> Vec<Vec<u32>> {
+fn trace_boundary_loops(
+    vertex_count: usize,
+    edges: &[[u32; 2]],
+    boundary: &[u32],
+) -> Vec<Vec<u32>> {
     let mut pairs = Vec::with_capacity(boundary.len() * 2);
     for &e in boundary {
         let [a, b] = edges[e as usize];

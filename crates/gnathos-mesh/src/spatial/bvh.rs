@@ -136,7 +136,15 @@ impl Bvh {
                 let split = if count <= LEAF_SIZE {
                     None
                 } else {
-                    Some(split_range(&mut order[lo..hi], &corners, &centroids, &cb, depth >= SAH_MAX_DEPTH) + lo)
+                    Some(
+                        split_range(
+                            &mut order[lo..hi],
+                            &corners,
+                            &centroids,
+                            &cb,
+                            depth >= SAH_MAX_DEPTH,
+                        ) + lo,
+                    )
                 };
                 match split {
                     None => {
@@ -367,10 +375,7 @@ fn closest_on_segment(p: [f64; 3], a: [f64; 3], b: [f64; 3]) -> ([f64; 3], f64) 
     } else {
         0.0
     };
-    (
-        [a[0] + t * ab[0], a[1] + t * ab[1], a[2] + t * ab[2]],
-        t,
-    )
+    ([a[0] + t * ab[0], a[1] + t * ab[1], a[2] + t * ab[2]], t)
 }
 
 /// Closest point on triangle `t` to `p` and its barycentric weights `[wa, wb, wc]`.

@@ -1,0 +1,47 @@
+//! Scaling, registration and surface comparison of mandibles (paper §4.3 and §5).
+//!
+//! | module | what |
+//! |---|---|
+//! | [`transform`] | 4×4 transforms (rigid, similarity, affine, growth) with JSON, applied to points and meshes |
+//! | [`correspondence`] | pairing two [`gnathos_mesh::LandmarkSet`]s by id; FRE / TRE |
+//! | [`kabsch`], [`umeyama`], [`affine`] | closed-form landmark fits |
+//! | [`chin_axis`] | the paper's protocol: chin landmarks 1, 2, 3 in coincidence, then a rotation about the chin axis |
+//! | [`icp`] | trimmed point-to-plane ICP on surfaces |
+//! | [`scaling`] | uniform, growth (the paper's), similarity, affine and TPS scaling |
+//! | [`tps`] | 3D thin-plate spline warp, kernel U(r) = r |
+//! | [`compare`] | signed closest-point distances (angle-weighted pseudo-normals), statistics, Hausdorff |
+//!
+//! Conventions: millimetres; a transform maps *source* coordinates to *target* coordinates
+//! (`target_from_source`); matrices are row-major 4×4 acting on column vectors `[x y z 1]ᵀ`.
+
+pub mod affine;
+pub mod chin_axis;
+pub mod compare;
+pub mod correspondence;
+pub mod error;
+pub mod icp;
+pub mod kabsch;
+pub mod scaling;
+pub mod tps;
+pub mod transform;
+pub mod umeyama;
+
+pub use affine::fit_affine;
+pub use chin_axis::{
+    chin_axis_registration, rotation_angle_about_axis, ChinAxisOptions, ChinAxisRegistration,
+};
+pub use compare::{
+    compare_meshes, percentile, CompareOptions, Comparison, ComparisonSummary, DirectionDistances,
+    DistanceStats, SignedDistanceField, SurfaceFeature,
+};
+pub use correspondence::{correspondences, landmark_errors, Correspondence, LandmarkErrors};
+pub use error::{CorrespondenceError, FitError};
+pub use icp::{icp, IcpError, IcpOptions, IcpResult};
+pub use kabsch::kabsch;
+pub use scaling::{
+    growth_scaling, scale_mesh, uniform_scaling, GrowthFactors, GrowthOptions, GrowthReport,
+    Scaled, ScalingError, ScalingMethod, ScalingTarget, ThirdDirection, Warp,
+};
+pub use tps::{Tps, TpsError};
+pub use transform::{Transform, TransformError, TransformKind};
+pub use umeyama::umeyama;

@@ -45,18 +45,18 @@ pub fn correspondences(
     }
     let ids: Vec<String> = match subset {
         Some(list) => {
-            for (which, set) in [("source", source), ("target", target)] {
-                let missing: Vec<String> = list
-                    .iter()
+            let missing = |set: &LandmarkSet| -> Vec<String> {
+                list.iter()
                     .filter(|id| set.position(id).is_none())
                     .map(|id| id.to_string())
-                    .collect();
-                if !missing.is_empty() {
-                    return Err(CorrespondenceError::Missing {
-                        which,
-                        ids: missing,
-                    });
-                }
+                    .collect()
+            };
+            let (source_ids, target_ids) = (missing(source), missing(target));
+            if !source_ids.is_empty() || !target_ids.is_empty() {
+                return Err(CorrespondenceError::Missing {
+                    source_ids,
+                    target_ids,
+                });
             }
             list.iter().map(|s| s.to_string()).collect()
         }

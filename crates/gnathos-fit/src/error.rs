@@ -19,13 +19,13 @@ pub enum CorrespondenceError {
         /// Target units.
         target_units: String,
     },
-    /// Requested ids are missing (or have no position) in one of the sets.
-    #[error("landmark(s) {} requested but missing or unplaced in the {which} set", ids.join(", "))]
+    /// Requested ids are missing (or have no position) in one or both sets.
+    #[error("requested landmark(s) missing or unplaced: source [{}], target [{}]", source_ids.join(", "), target_ids.join(", "))]
     Missing {
-        /// `source` or `target`.
-        which: &'static str,
-        /// The missing ids.
-        ids: Vec<String>,
+        /// Ids missing from the source set.
+        source_ids: Vec<String>,
+        /// Ids missing from the target set.
+        target_ids: Vec<String>,
     },
     /// Fewer common landmarks than the fit needs.
     #[error("only {found} landmark(s) are placed in both sets ({}); this fit needs at least {needed}", ids.join(", "))]

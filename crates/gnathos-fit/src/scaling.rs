@@ -260,12 +260,21 @@ fn direction(
     to: &str,
 ) -> Result<Vector3<f64>, ScalingError> {
     let (Some(a), Some(b)) = (set.position(from), set.position(to)) else {
-        let ids = [from, to]
+        let ids: Vec<String> = [from, to]
             .iter()
             .filter(|id| set.position(id).is_none())
             .map(|s| s.to_string())
             .collect();
-        return Err(CorrespondenceError::Missing { which, ids }.into());
+        let (source_ids, target_ids) = if which == "source" {
+            (ids, Vec::new())
+        } else {
+            (Vec::new(), ids)
+        };
+        return Err(CorrespondenceError::Missing {
+            source_ids,
+            target_ids,
+        }
+        .into());
     };
     Ok(b - a)
 }

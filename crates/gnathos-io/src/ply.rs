@@ -643,7 +643,7 @@ fn read_body<S: Source>(
                             if n < 3 {
                                 return Err(ReadError::new(
                                     source,
-                                    start,
+                                    start_loc(start, src.loc()),
                                     ReadErrorKind::FaceTooSmall {
                                         vertices: n.max(0) as u64,
                                     },
@@ -659,7 +659,7 @@ fn read_body<S: Source>(
                                 if i < 0 || i as u64 >= vertex_count as u64 {
                                     return Err(ReadError::new(
                                         source,
-                                        at,
+                                        start_loc(at, src.loc()),
                                         ReadErrorKind::IndexOutOfRange {
                                             index: i,
                                             count: vertex_count,

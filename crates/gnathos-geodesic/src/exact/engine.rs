@@ -1,0 +1,812 @@
+//! The window-propagation engine behind [`super::ExactSolver`].
+//!
+//! ## Conventions
+//!
+//! Side `k` of face `f` runs from corner `k` to corner `(k + 1) % 3`; its *frame* puts
+//! corner `k` at `(0, 0)`, corner `k + 1` at `(L, 0)` and the opposite corner
+//! `(k + 2) % 3` at `(cx, cy)` with `cy ≥ 0`.
+//!
+//! A [`Window`] lives on side `side` of face `face` and is about to enter that face. It
+//! carries an interval `[b0, b1] ⊂ [0, L]` of the side, the unfolded (pseudo-)source
+//! `S = (sx, sy)` with `sy ≤ 0` (the side the window came from) and the distance `sigma`
+//! at the source. Its distance function is `sigma + |S − x|` for every point `x` reached by
+//! a straight ray from `S` through the interval.
+//!
+//! ```text
+//!              C (cx, cy)
+//!             / \
+//!   child on /   \ child on
+//!   A→C     /     \ C→B
+//!          /       \
+//!   A (0,0)---[b0,b1]---B (L,0)
+//!               \   /
+//!                \ /
+//!                 S (sx, sy ≤ 0)
+//! ```
+//!
+//! Every window is trimmed against the two vertices of its side: the part of the
+//! interval where a path through an end vertex (`d(X) + |X − x|`, a real path) is no
+//! longer is dropped. Along a side, `sigma + |S − x| − (d(X) + |X − x|)` is monotone, so the
+//! kept part is one interval whose ends are closed-form roots. This is the Xin–Wang /
+//! ICH vertex filter (safe: the dropped part carries no shortest path except through `X`,
+//! and `X` then is a saddle or boundary pseudo-source with its own windows). Windows are
+//! processed in order of their smallest distance (a Dijkstra-like wavefront), so a
+//! pseudo-source's distance is final when it is emitted.
+//!
+//! Vertex distances are only ever set to lengths of actual surface paths (when the ray to
+//! a vertex misses an interval by rounding, the path bends at the nearest interval end),
+//! so they are upper bounds that the propagation drives down to the exact value.
+
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+use gnathos_mesh::TriMesh;
+
+/// A window ray that misses the opposite vertex by less than this fraction of the side
+/// length is taken to hit it (floating-point ties on symmetric meshes).
+const SNAP: f64 = 1e-9;
+/// Relative slack of the trimming comparison: keeping slightly more is always safe.
+const TRIM_REL: f64 = 1e-12;
+
+/// Face across a side: the neighbour and which of its sides is the shared edge.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Adj {
+    pub face: u32,
+    pub side: u8,
+}
+
+/// Per-mesh precomputation.
+#[derive(Debug)]
+pub(crate) struct Geometry {
+    pub faces: Vec<[u32; 3]>,
+    /// Length of side `3f + k`.
+    pub side_len: Vec<f64>,
+    /// Opposite corner of side `3f + k` in that side's frame.
+    pub side_c: Vec<[f64; 2]>,
+    pub adj_start: Vec<u32>,
+    pub adj: Vec<Adj>,
+    /// Saddle (angle sum > 2π), boundary or non-manifold vertices: geodesics may pass.
+    pub pseudo: Vec<bool>,
+    pub vertex_count: usize,
+}
+
+impl Geometry {
+    pub fn new(mesh: &TriMesh) -> Self {
+        let faces: Vec<[u32; 3]> = mesh.faces().to_vec();
+        let pos = mesh.positions();
+        let nf = faces.len();
+        let nv = mesh.vertex_count();
+        let mut side_len = vec![0.0; 3 * nf];
+        let mut side_c = vec![[0.0; 2]; 3 * nf];
+        let mut angle = vec![0.0f64; nv];
+        for (f, fv) in faces.iter().enumerate() {
+            for k in 0..3 {
+                let a = pos[fv[k] as usize];
+                let b = pos[fv[(k + 1) % 3] as usize];
+                let c = pos[fv[(k + 2) % 3] as usize];
+                let ab = b - a;
+                let ac = c - a;
+                let l = ab.norm();
+                side_len[3 * f + k] = l;
+                if l > 0.0 && l.is_finite() {
+                    let cx = ac.dot(&ab) / l;
+                    let cy = ab.cross(&ac).norm() / l;
+                    side_c[3 * f + k] = [cx, cy];
+                }
+                // Angle at corner k between sides to k+1 and k+2.
+                let ang = ab.cross(&ac).norm().atan2(ab.dot(&ac));
+                if ang.is_finite() {
+                    angle[fv[k] as usize] += ang;
+                }
+            }
+        }
+        let topo = mesh.topology();
+        let mut pseudo: Vec<bool> = angle
+            .iter()
+            .map(|&a| a > 2.0 * std::f64::consts::PI * (1.0 + 1e-10))
+            .collect();
+        for (e, ev) in topo.edges().iter().enumerate() {
+            let zero_length = (pos[ev[0] as usize] - pos[ev[1] as usize]).norm() == 0.0;
+            if topo.edge_faces(e as u32).len() != 2 || zero_length {
+                pseudo[ev[0] as usize] = true;
+                pseudo[ev[1] as usize] = true;
+            }
+        }
+        for &v in topo.non_manifold_vertices() {
+            pseudo[v as usize] = true;
+        }
+        let fe = topo.face_edges();
+        let mut adj_start = Vec::with_capacity(3 * nf + 1);
+        let mut adj = Vec::with_capacity(3 * nf);
+        adj_start.push(0u32);
+        for f in 0..nf {
+            for k in 0..3 {
+                let e = fe[f][k];
+                for &g in topo.edge_faces(e) {
+                    if g as usize == f {
+                        continue;
+                    }
+                    if let Some(kg) = (0..3).find(|&j| fe[g as usize][j] == e) {
+                        adj.push(Adj {
+                            face: g,
+                            side: kg as u8,
+                        });
+                    }
+                }
+                adj_start.push(adj.len() as u32);
+            }
+        }
+        Self {
+            faces,
+            side_len,
+            side_c,
+            adj_start,
+            adj,
+            pseudo,
+            vertex_count: nv,
+        }
+    }
+
+    fn neighbours(&self, f: u32, side: usize) -> &[Adj] {
+        let i = 3 * f as usize + side;
+        &self.adj[self.adj_start[i] as usize..self.adj_start[i + 1] as usize]
+    }
+
+    /// Coordinates of the point with barycentric weights `bary` (face corner order) in the
+    /// frame of side `side` of face `f`.
+    pub fn bary_to_frame(&self, f: u32, side: usize, bary: &[f64; 3]) -> [f64; 2] {
+        let i = 3 * f as usize + side;
+        let l = self.side_len[i];
+        let [cx, cy] = self.side_c[i];
+        let wb = bary[(side + 1) % 3];
+        let wc = bary[(side + 2) % 3];
+        [wb * l + wc * cx, wc * cy]
+    }
+}
+
+/// Where a window or vertex distance came from (for path backtracing).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Origin {
+    /// Not reached.
+    None,
+    /// Source number `i` (a point inside or on a face, or at a vertex).
+    Source(u32),
+    /// A window (arena index).
+    Window(u32),
+    /// A pseudo-source vertex (straight from it).
+    Vertex(u32),
+}
+
+/// An interval of a side with its unfolded source (see the module docs).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Window {
+    pub face: u32,
+    pub side: u8,
+    pub b0: f64,
+    pub b1: f64,
+    pub sx: f64,
+    pub sy: f64,
+    pub sigma: f64,
+    pub parent: Origin,
+}
+
+impl Window {
+    /// Distance at point `p` of the window's face (frame coordinates), bending at the
+    /// nearest interval end when the straight ray misses the interval; and the crossing
+    /// parameter on the side.
+    pub fn eval(&self, p: [f64; 2]) -> (f64, f64) {
+        let den = p[1] - self.sy;
+        let t = if den > 0.0 {
+            self.sx + (p[0] - self.sx) * (-self.sy) / den
+        } else {
+            p[0]
+        };
+        if t >= self.b0 && t <= self.b1 {
+            (
+                self.sigma + (p[0] - self.sx).hypot(p[1] - self.sy),
+                t.clamp(self.b0, self.b1),
+            )
+        } else {
+            let q = t.clamp(self.b0, self.b1);
+            (
+                self.sigma + (q - self.sx).hypot(self.sy) + (p[0] - q).hypot(p[1]),
+                q,
+            )
+        }
+    }
+
+    fn min_distance(&self) -> f64 {
+        let dx = if self.sx < self.b0 {
+            self.b0 - self.sx
+        } else if self.sx > self.b1 {
+            self.sx - self.b1
+        } else {
+            0.0
+        };
+        self.sigma + dx.hypot(self.sy)
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Item {
+    key: f64,
+    /// Window arena index, or `VERTEX | v` for a pseudo-source event.
+    code: u32,
+}
+const VERTEX: u32 = 1 << 31;
+impl Eq for Item {}
+impl PartialOrd for Item {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for Item {
+    fn cmp(&self, other: &Self) -> Ordering {
+        other
+            .key
+            .total_cmp(&self.key)
+            .then(other.code.cmp(&self.code))
+    }
+}
+
+/// A query point that must be evaluated exactly (inside a face).
+#[derive(Debug, Clone)]
+pub(crate) struct Target {
+    pub face: u32,
+    pub bary: [f64; 3],
+    /// The point in the frames of the face's three sides.
+    pub in_frame: [[f64; 2]; 3],
+    /// Vertex it coincides with, if any.
+    pub vertex: Option<u32>,
+    pub best: f64,
+    pub origin: Origin,
+    /// Next target in the same face (linked list), `u32::MAX` ends.
+    next: u32,
+    /// Excluded (other component): infinite and never awaited.
+    pub skip: bool,
+}
+
+/// A source: face and barycentric weights, or a vertex.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Source {
+    pub face: u32,
+    pub bary: [f64; 3],
+    pub vertex: Option<u32>,
+}
+
+/// Reusable per-thread buffers of one propagation.
+#[derive(Debug, Default)]
+pub(crate) struct Workspace {
+    pub dist: Vec<f64>,
+    pub pred: Vec<Origin>,
+    emitted: Vec<f64>,
+    heap: BinaryHeap<Item>,
+    pub windows: Vec<Window>,
+    free: Vec<u32>,
+    /// Window indices popped (kept), in record mode.
+    pub popped: Vec<u32>,
+    face_target: Vec<u32>,
+    pub targets: Vec<Target>,
+    pub record: bool,
+    /// Statistics: windows created and propagated.
+    pub created: usize,
+    /// Windows propagated.
+    pub propagated: usize,
+}
+
+impl Workspace {
+    fn reset(&mut self, geo: &Geometry, record: bool) {
+        let nv = geo.vertex_count;
+        self.dist.clear();
+        self.dist.resize(nv, f64::INFINITY);
+        self.emitted.clear();
+        self.emitted.resize(nv, f64::INFINITY);
+        self.pred.clear();
+        if record {
+            self.pred.resize(nv, Origin::None);
+        }
+        self.heap.clear();
+        self.windows.clear();
+        self.free.clear();
+        self.popped.clear();
+        self.record = record;
+        self.created = 0;
+        self.propagated = 0;
+    }
+
+    /// Sets the targets (interior points; vertices are read from `dist`).
+    pub fn set_targets(&mut self, geo: &Geometry, targets: Vec<Target>) {
+        if self.face_target.len() == geo.faces.len() {
+            for t in &self.targets {
+                if let Some(slot) = self.face_target.get_mut(t.face as usize) {
+                    *slot = u32::MAX;
+                }
+            }
+        } else {
+            self.face_target.clear();
+            self.face_target.resize(geo.faces.len(), u32::MAX);
+        }
+        self.targets = targets;
+        for i in (0..self.targets.len()).rev() {
+            let t = &mut self.targets[i];
+            t.in_frame = [
+                geo.bary_to_frame(t.face, 0, &t.bary),
+                geo.bary_to_frame(t.face, 1, &t.bary),
+                geo.bary_to_frame(t.face, 2, &t.bary),
+            ];
+            if t.vertex.is_none() && !t.skip {
+                t.next = self.face_target[t.face as usize];
+                self.face_target[t.face as usize] = i as u32;
+            }
+        }
+    }
+
+    pub fn new_target(face: u32, bary: [f64; 3], vertex: Option<u32>, skip: bool) -> Target {
+        Target {
+            face,
+            bary,
+            in_frame: [[0.0; 2]; 3],
+            vertex,
+            best: f64::INFINITY,
+            origin: Origin::None,
+            next: u32::MAX,
+            skip,
+        }
+    }
+
+    fn relax(&mut self, geo: &Geometry, v: u32, d: f64, origin: Origin) {
+        let slot = &mut self.dist[v as usize];
+        if d < *slot {
+            *slot = d;
+            if self.record {
+                self.pred[v as usize] = origin;
+            }
+            if geo.pseudo[v as usize] {
+                self.heap.push(Item {
+                    key: d,
+                    code: VERTEX | v,
+                });
+            }
+        }
+    }
+
+    /// Current value of target `i` (windows seen so far and its face's corners).
+    pub fn target_value(&self, geo: &Geometry, mesh: &TriMesh, i: usize) -> (f64, Origin) {
+        let t = &self.targets[i];
+        if t.skip {
+            return (f64::INFINITY, Origin::None);
+        }
+        if let Some(v) = t.vertex {
+            return (self.dist[v as usize], Origin::Vertex(v));
+        }
+        let mut best = (t.best, t.origin);
+        let fv = geo.faces[t.face as usize];
+        let p = mesh.positions();
+        let q = nalgebra::Point3::from(
+            p[fv[0] as usize].coords * t.bary[0]
+                + p[fv[1] as usize].coords * t.bary[1]
+                + p[fv[2] as usize].coords * t.bary[2],
+        );
+        for &c in &fv {
+            let d = self.dist[c as usize] + (p[c as usize] - q).norm();
+            if d < best.0 {
+                best = (d, Origin::Vertex(c));
+            }
+        }
+        best
+    }
+
+    fn max_target(&self, geo: &Geometry, mesh: &TriMesh) -> f64 {
+        let mut m: f64 = f64::NEG_INFINITY;
+        for i in 0..self.targets.len() {
+            if !self.targets[i].skip {
+                m = m.max(self.target_value(geo, mesh, i).0);
+            }
+        }
+        m
+    }
+
+    /// Pushes a window onto side `side` of face `g` after trimming; drops it if nothing
+    /// of it survives.
+    fn push_window(&mut self, geo: &Geometry, mut w: Window) {
+        let i = 3 * w.face as usize + w.side as usize;
+        let l = geo.side_len[i];
+        if !(l > 0.0) || !w.sigma.is_finite() {
+            return;
+        }
+        w.sy = w.sy.min(0.0);
+        w.b0 = w.b0.max(0.0);
+        w.b1 = w.b1.min(l);
+        if !(w.b1 > w.b0) {
+            return;
+        }
+        if !self.trim(geo, &mut w) {
+            return;
+        }
+        self.created += 1;
+        let key = w.min_distance();
+        let idx = if let Some(s) = self.free.pop() {
+            self.windows[s as usize] = w;
+            s
+        } else {
+            self.windows.push(w);
+            (self.windows.len() - 1) as u32
+        };
+        self.heap.push(Item { key, code: idx });
+    }
+
+    /// Trims `w` against the distances of its side's end vertices; false if nothing is left.
+    fn trim(&self, geo: &Geometry, w: &mut Window) -> bool {
+        let fv = geo.faces[w.face as usize];
+        let side = w.side as usize;
+        let l = geo.side_len[3 * w.face as usize + side];
+        let dx = self.dist[fv[side] as usize];
+        let dy = self.dist[fv[(side + 1) % 3] as usize];
+        let (sx, sy, sigma) = (w.sx, w.sy, w.sigma);
+        let value = |t: f64| sigma + (t - sx).hypot(sy);
+        if dx.is_finite() {
+            // h(t) = value(t) − (dx + t) is non-increasing: keep t ≥ root.
+            let h = |t: f64| value(t) - (dx + t);
+            let tol = |t: f64| TRIM_REL * (dx + t).abs();
+            if h(w.b1) > tol(w.b1) {
+                return false;
+            }
+            if h(w.b0) > tol(w.b0) {
+                let d = dx - sigma;
+                let den = 2.0 * (sx + d);
+                let mut r = (sx * sx + sy * sy - d * d) / den;
+                if !r.is_finite() || r < w.b0 || r > w.b1 {
+                    r = bisect(&h, w.b0, w.b1);
+                }
+                w.b0 = r;
+            }
+        }
+        if dy.is_finite() {
+            // In u = l − t the same shape: g(u) = value − (dy + u) non-increasing in u.
+            let g = |u: f64| value(l - u) - (dy + u);
+            let tol = |u: f64| TRIM_REL * (dy + u).abs();
+            let (u0, u1) = (l - w.b1, l - w.b0);
+            if g(u1) > tol(u1) {
+                return false;
+            }
+            if g(u0) > tol(u0) {
+                let mx = l - sx;
+                let d = dy - sigma;
+                let den = 2.0 * (mx + d);
+                let mut r = (mx * mx + sy * sy - d * d) / den;
+                if !r.is_finite() || r < u0 || r > u1 {
+                    r = bisect(&g, u0, u1);
+                }
+                w.b1 = l - r;
+            }
+        }
+        w.b1 > w.b0
+    }
+
+    /// Emits a window onto every face across side `side` of face `f`. `(b0, b1)` and
+    /// `(sx, sy)` are given in a frame of that side that starts at vertex `start`, with
+    /// the source on the negative-y side (the side of `f`).
+    fn emit_across(
+        &mut self,
+        geo: &Geometry,
+        f: u32,
+        side: usize,
+        start: u32,
+        mu: (f64, f64),
+        s: (f64, f64),
+        sigma: f64,
+        parent: Origin,
+    ) {
+        let i = 3 * f as usize + side;
+        let (a, b) = (geo.adj_start[i] as usize, geo.adj_start[i + 1] as usize);
+        for j in a..b {
+            let Adj { face: g, side: kg } = geo.adj[j];
+            let lg = geo.side_len[3 * g as usize + kg as usize];
+            let w = if geo.faces[g as usize][kg as usize] == start {
+                Window {
+                    face: g,
+                    side: kg,
+                    b0: mu.0 * lg,
+                    b1: mu.1 * lg,
+                    sx: s.0,
+                    sy: s.1,
+                    sigma,
+                    parent,
+                }
+            } else {
+                Window {
+                    face: g,
+                    side: kg,
+                    b0: lg - mu.1 * lg,
+                    b1: lg - mu.0 * lg,
+                    sx: lg - s.0,
+                    sy: s.1,
+                    sigma,
+                    parent,
+                }
+            };
+            self.push_window(geo, w);
+        }
+    }
+
+    /// Windows from a pseudo-source (or source) vertex `v` at distance `sigma`.
+    fn emit_vertex(&mut self, geo: &Geometry, mesh: &TriMesh, v: u32, sigma: f64, origin: Origin) {
+        let topo = mesh.topology();
+        let pos = mesh.positions();
+        for &f in topo.vertex_faces(v) {
+            let fv = geo.faces[f as usize];
+            let Some(j) = (0..3).find(|&j| fv[j] == v) else {
+                continue;
+            };
+            let side = (j + 1) % 3;
+            for &u in &[fv[(j + 1) % 3], fv[(j + 2) % 3]] {
+                let d = sigma + (pos[u as usize] - pos[v as usize]).norm();
+                self.relax(geo, u, d, origin);
+            }
+            let [cx, cy] = geo.side_c[3 * f as usize + side];
+            self.emit_across(geo, f, side, fv[side], (0.0, 1.0), (cx, -cy), sigma, origin);
+        }
+    }
+
+    /// Seeds the propagation from the sources.
+    fn seed(&mut self, geo: &Geometry, mesh: &TriMesh, sources: &[Source]) {
+        let pos = mesh.positions();
+        for (si, s) in sources.iter().enumerate() {
+            let origin = Origin::Source(si as u32);
+            if let Some(v) = s.vertex {
+                self.relax(geo, v, 0.0, origin);
+                self.emitted[v as usize] = 0.0;
+                self.emit_vertex(geo, mesh, v, 0.0, Origin::Vertex(v));
+                continue;
+            }
+            // The source face, and the faces across any side the point lies on.
+            let mut faces: Vec<(u32, [f64; 3])> = vec![(s.face, s.bary)];
+            let fv = geo.faces[s.face as usize];
+            for side in 0..3 {
+                let scale = geo.side_len[3 * s.face as usize + side]
+                    .max(geo.side_c[3 * s.face as usize + side][1]);
+                if s.bary[(side + 2) % 3] * scale <= 1e-12 * scale.max(f64::MIN_POSITIVE) {
+                    let t = s.bary[(side + 1) % 3] / (s.bary[side] + s.bary[(side + 1) % 3]);
+                    for adj in geo.neighbours(s.face, side) {
+                        let gv = geo.faces[adj.face as usize];
+                        let mut bary = [0.0; 3];
+                        for c in 0..3 {
+                            if gv[c] == fv[side] {
+                                bary[c] = 1.0 - t;
+                            } else if gv[c] == fv[(side + 1) % 3] {
+                                bary[c] = t;
+                            }
+                        }
+                        faces.push((adj.face, bary));
+                    }
+                }
+            }
+            let p = nalgebra::Point3::from(
+                pos[fv[0] as usize].coords * s.bary[0]
+                    + pos[fv[1] as usize].coords * s.bary[1]
+                    + pos[fv[2] as usize].coords * s.bary[2],
+            );
+            for &(f, bary) in &faces {
+                let gv = geo.faces[f as usize];
+                for &c in &gv {
+                    self.relax(geo, c, (pos[c as usize] - p).norm(), origin);
+                }
+                for side in 0..3 {
+                    let [px, py] = geo.bary_to_frame(f, side, &bary);
+                    let l = geo.side_len[3 * f as usize + side];
+                    if py <= 1e-12 * l {
+                        continue; // the point lies on this side
+                    }
+                    self.emit_across(geo, f, side, gv[side], (0.0, 1.0), (px, -py), 0.0, origin);
+                }
+            }
+        }
+    }
+
+    /// Runs the propagation. With `early_exit`, stops once every target is settled.
+    pub fn run(
+        &mut self,
+        geo: &Geometry,
+        mesh: &TriMesh,
+        sources: &[Source],
+        early_exit: bool,
+        record: bool,
+    ) {
+        self.reset(geo, record);
+        for t in &mut self.targets {
+            t.best = f64::INFINITY;
+            t.origin = Origin::None;
+        }
+        // Sources inside a target's face reach it in a straight line.
+        let pos = mesh.positions();
+        for i in 0..self.targets.len() {
+            let (tface, tbary) = (self.targets[i].face, self.targets[i].bary);
+            if self.targets[i].skip || self.targets[i].vertex.is_some() {
+                continue;
+            }
+            for (si, s) in sources.iter().enumerate() {
+                if s.face == tface {
+                    let fv = geo.faces[s.face as usize];
+                    let d: nalgebra::Vector3<f64> = (0..3)
+                        .map(|c| pos[fv[c] as usize].coords * (s.bary[c] - tbary[c]))
+                        .sum();
+                    let d = d.norm();
+                    let t = &mut self.targets[i];
+                    if d < t.best {
+                        t.best = d;
+                        t.origin = Origin::Source(si as u32);
+                    }
+                }
+            }
+        }
+        self.seed(geo, mesh, sources);
+        let n_targets = self.targets.iter().filter(|t| !t.skip).count();
+        let mut bound = f64::INFINITY;
+        let mut pops: usize = 0;
+        let check_every = if n_targets <= 32 { 1 } else { 64 };
+        while let Some(item) = self.heap.pop() {
+            if early_exit && n_targets > 0 {
+                if pops % check_every == 0 || item.key >= bound {
+                    bound = self.max_target(geo, mesh);
+                }
+                if item.key >= bound {
+                    break;
+                }
+            } else if early_exit && n_targets == 0 {
+                break;
+            }
+            pops += 1;
+            if item.code & VERTEX != 0 {
+                let v = item.code & !VERTEX;
+                let d = self.dist[v as usize];
+                if d < item.key || d >= self.emitted[v as usize] * (1.0 - 1e-14) {
+                    continue;
+                }
+                self.emitted[v as usize] = d;
+                self.emit_vertex(geo, mesh, v, d, Origin::Vertex(v));
+                continue;
+            }
+            let idx = item.code;
+            let mut w = self.windows[idx as usize];
+            let alive = self.trim(geo, &mut w);
+            if !alive {
+                if !record {
+                    self.free.push(idx);
+                }
+                continue;
+            }
+            self.windows[idx as usize] = w;
+            // Targets inside this face.
+            let mut ti = self.face_target[w.face as usize];
+            while ti != u32::MAX {
+                let t = &mut self.targets[ti as usize];
+                let (d, _) = w.eval(t.in_frame[w.side as usize]);
+                if d < t.best {
+                    t.best = d;
+                    t.origin = Origin::Window(idx);
+                }
+                ti = t.next;
+            }
+            if record {
+                self.popped.push(idx);
+            }
+            self.propagate(geo, idx, &w);
+            if !record {
+                self.free.push(idx);
+            }
+        }
+    }
+
+    fn propagate(&mut self, geo: &Geometry, idx: u32, w: &Window) {
+        self.propagated += 1;
+        let f = w.face;
+        let k = w.side as usize;
+        let i = 3 * f as usize + k;
+        let l = geo.side_len[i];
+        let [cx, cy] = geo.side_c[i];
+        let fv = geo.faces[f as usize];
+        let (va, vc) = (fv[k], fv[(k + 2) % 3]);
+        let (sx, sy) = (w.sx, w.sy);
+        let den = cy - sy;
+        let tc = if den > 0.0 {
+            sx + (cx - sx) * (-sy) / den
+        } else {
+            cx
+        };
+        let eps = SNAP * l;
+        let origin = Origin::Window(idx);
+        if tc >= w.b0 - eps && tc <= w.b1 + eps {
+            let d = if tc >= w.b0 && tc <= w.b1 {
+                w.sigma + (cx - sx).hypot(cy - sy)
+            } else {
+                let q = tc.clamp(w.b0, w.b1);
+                w.sigma + (q - sx).hypot(sy) + (cx - q).hypot(cy)
+            };
+            self.relax(geo, vc, d, origin);
+        }
+        let c = [cx, cy];
+        // Child on A→C (side k+2 of f, which runs C→A).
+        if w.b0 < tc {
+            let m0 = if w.b0 <= 0.0 {
+                0.0
+            } else {
+                map_ray(sx, sy, w.b0, [0.0, 0.0], c)
+            };
+            let m1 = if w.b1 >= tc - eps {
+                1.0
+            } else {
+                map_ray(sx, sy, w.b1, [0.0, 0.0], c)
+            };
+            if m1 > m0 {
+                let len = cx.hypot(cy);
+                if len > 0.0 {
+                    let (ex, ey) = (cx / len, cy / len);
+                    let s = (ex * sx + ey * sy, ex * sy - ey * sx);
+                    self.emit_across(geo, f, (k + 2) % 3, va, (m0, m1), s, w.sigma, origin);
+                }
+            }
+        }
+        // Child on C→B (side k+1 of f, which runs B→C).
+        if w.b1 > tc {
+            let b = [l, 0.0];
+            let m0 = if w.b0 <= tc + eps {
+                0.0
+            } else {
+                map_ray(sx, sy, w.b0, c, b)
+            };
+            let m1 = if w.b1 >= l {
+                1.0
+            } else {
+                map_ray(sx, sy, w.b1, c, b)
+            };
+            if m1 > m0 {
+                let (dx, dy) = (l - cx, -cy);
+                let len = dx.hypot(dy);
+                if len > 0.0 {
+                    let (ex, ey) = (dx / len, dy / len);
+                    let (rx, ry) = (sx - cx, sy - cy);
+                    let s = (ex * rx + ey * ry, ex * ry - ey * rx);
+                    self.emit_across(geo, f, (k + 1) % 3, vc, (m0, m1), s, w.sigma, origin);
+                }
+            }
+        }
+    }
+}
+
+/// Where the ray from `S` through `(t, 0)` crosses segment `p0 → p1`, as a fraction in `[0, 1]`.
+fn map_ray(sx: f64, sy: f64, t: f64, p0: [f64; 2], p1: [f64; 2]) -> f64 {
+    let d = (t - sx, -sy);
+    let e = (p1[0] - p0[0], p1[1] - p0[1]);
+    let w = (sx - p0[0], sy - p0[1]);
+    let cde = d.0 * e.1 - d.1 * e.0;
+    let cdw = d.0 * w.1 - d.1 * w.0;
+    let ee = e.0 * e.0 + e.1 * e.1;
+    let mu = if cde.abs() > 1e-300 && (cdw / cde).is_finite() {
+        cdw / cde
+    } else if ee > 0.0 {
+        ((t - p0[0]) * e.0 + (0.0 - p0[1]) * e.1) / ee
+    } else {
+        0.0
+    };
+    if mu.is_finite() {
+        mu.clamp(0.0, 1.0)
+    } else {
+        0.0
+    }
+}
+
+/// Root of a non-increasing `h` with `h(lo) > 0 ≥ h(hi)` (approximately), by bisection.
+fn bisect(h: &impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if h(mid) > 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    lo
+}

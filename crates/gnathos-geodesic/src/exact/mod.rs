@@ -1,0 +1,373 @@
+//! Exact polyhedral geodesic distances by window propagation.
+//!
+//! The algorithm is the continuous-Dijkstra window propagation of Mitchell, Mount and
+//! Papadimitriou as made practical by Surazhsky, Kirsanov, Gortler, Hoppe and Mitchell
+//! ("Fast exact and approximate geodesics on meshes", SIGGRAPH 2005): intervals of edges
+//! ("windows") carry the unfolded position of a source, are propagated across faces in
+//! order of their smallest distance, and saddle and boundary vertices become
+//! pseudo-sources. Windows are pruned with the vertex filter of Xin and Wang (ICH,
+//! "Improving Chen and Han's algorithm on the discrete geodesic problem", 2009): the part
+//! of a window that a path through one of its edge's end vertices already beats is cut
+//! off (in closed form; see [`engine`](self) docs in the source). No pruning rule relies on
+//! the propagation order, so — unlike VTP's triangle-oriented pruning — no vertex is left
+//! unreached on smooth spheres or tori.
+//!
+//! Conventions: distances in mesh units (mm), `f64::INFINITY` where unreachable (another
+//! connected component). Sources and targets are [`SurfacePoint`]s (a vertex, or a point
+//! inside or on the border of a face); distances at points inside faces are evaluated
+//! exactly from the windows crossing that face, not interpolated from its corners.
+//!
+//! ```
+//! use gnathos_geodesic::exact::ExactSolver;
+//! use gnathos_mesh::{SurfacePoint, TriMesh};
+//! // A unit square of two triangles: corner to corner is the diagonal, √2.
+//! let mesh = TriMesh::from_arrays(
+//!     &[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]],
+//!     &[[0, 1, 2], [0, 2, 3]],
+//! ).unwrap();
+//! let solver = ExactSolver::new(&mesh);
+//! let a = SurfacePoint::at_vertex(&mesh, 1).unwrap();
+//! let b = SurfacePoint::at_vertex(&mesh, 3).unwrap();
+//! assert!((solver.distance(&a, &b).unwrap() - 2f64.sqrt()).abs() < 1e-12);
+//! ```
+
+pub(crate) mod engine;
+
+use std::cell::RefCell;
+
+use gnathos_mesh::{SurfacePoint, TriMesh};
+use rayon::prelude::*;
+
+use crate::error::{check_point, check_same_component, GeodesicError};
+use engine::{Geometry, Origin, Source, Target, Workspace};
+
+thread_local! {
+    static WORKSPACE: RefCell<Workspace> = RefCell::new(Workspace::default());
+}
+
+/// Exact geodesic solver for one mesh: precomputes side lengths, unfolded corner
+/// positions, adjacency and pseudo-source (saddle / boundary) flags once; every query
+/// reuses them. Queries are `&self` and may run in parallel.
+#[derive(Debug)]
+pub struct ExactSolver<'m> {
+    mesh: &'m TriMesh,
+    geo: Geometry,
+}
+
+/// Counters of one propagation (for profiling and tests).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct PropagationStats {
+    /// Windows that survived trimming and were queued.
+    pub windows_created: usize,
+    /// Windows propagated across a face.
+    pub windows_propagated: usize,
+}
+
+impl<'m> ExactSolver<'m> {
+    /// Precomputes the per-mesh data.
+    pub fn new(mesh: &'m TriMesh) -> Self {
+        Self {
+            mesh,
+            geo: Geometry::new(mesh),
+        }
+    }
+
+    /// The mesh this solver works on.
+    pub fn mesh(&self) -> &'m TriMesh {
+        self.mesh
+    }
+
+    /// Number of pseudo-source vertices (saddles, boundary and non-manifold vertices).
+    pub fn pseudo_source_count(&self) -> usize {
+        self.geo.pseudo.iter().filter(|&&p| p).count()
+    }
+
+    fn sources(&self, sources: &[SurfacePoint]) -> Result<Vec<Source>, GeodesicError> {
+        if self.mesh.is_empty() {
+            return Err(GeodesicError::EmptyMesh);
+        }
+        if sources.is_empty() {
+            return Err(GeodesicError::NoSources);
+        }
+        sources
+            .iter()
+            .map(|s| {
+                check_point(self.mesh, s)?;
+                Ok(Source {
+                    face: s.face,
+                    bary: normalized(s.bary),
+                    vertex: s.as_vertex(self.mesh, 1e-12),
+                })
+            })
+            .collect()
+    }
+
+    /// Exact distance from the nearest of `sources` to every vertex (`f64::INFINITY` on
+    /// components without a source).
+    pub fn distances(&self, sources: &[SurfacePoint]) -> Result<Vec<f64>, GeodesicError> {
+        Ok(self.distances_with_stats(sources)?.0)
+    }
+
+    /// Like [`ExactSolver::distances`], also returning propagation counters.
+    pub fn distances_with_stats(
+        &self,
+        sources: &[SurfacePoint],
+    ) -> Result<(Vec<f64>, PropagationStats), GeodesicError> {
+        let src = self.sources(sources)?;
+        Ok(WORKSPACE.with(|ws| {
+            let mut ws = ws.borrow_mut();
+            ws.set_targets(&self.geo, Vec::new());
+            ws.run(&self.geo, self.mesh, &src, false, false);
+            let stats = PropagationStats {
+                windows_created: ws.created,
+                windows_propagated: ws.propagated,
+            };
+            (ws.dist.clone(), stats)
+        }))
+    }
+
+    fn targets(&self, targets: &[SurfacePoint], comp_ok: &[bool]) -> Vec<Target> {
+        targets
+            .iter()
+            .zip(comp_ok)
+            .map(|(t, &ok)| {
+                Workspace::new_target(
+                    t.face,
+                    normalized(t.bary),
+                    t.as_vertex(self.mesh, 1e-12),
+                    !ok,
+                )
+            })
+            .collect()
+    }
+
+    /// Exact distances from `from` to each of `targets`, stopping the propagation once
+    /// every target is settled. Targets on another connected component get
+    /// `f64::INFINITY`.
+    pub fn distances_to(
+        &self,
+        from: &SurfacePoint,
+        targets: &[SurfacePoint],
+    ) -> Result<Vec<f64>, GeodesicError> {
+        self.multi_distances_to(std::slice::from_ref(from), targets)
+    }
+
+    /// Distances from the nearest of `sources` to each of `targets` (early exit).
+    pub fn multi_distances_to(
+        &self,
+        sources: &[SurfacePoint],
+        targets: &[SurfacePoint],
+    ) -> Result<Vec<f64>, GeodesicError> {
+        let src = self.sources(sources)?;
+        for t in targets {
+            check_point(self.mesh, t)?;
+        }
+        let comp = self.mesh.topology().face_component();
+        let ok: Vec<bool> = targets
+            .iter()
+            .map(|t| {
+                src.iter()
+                    .any(|s| comp[s.face as usize] == comp[t.face as usize])
+            })
+            .collect();
+        let tg = self.targets(targets, &ok);
+        Ok(WORKSPACE.with(|ws| {
+            let mut ws = ws.borrow_mut();
+            ws.set_targets(&self.geo, tg);
+            ws.run(&self.geo, self.mesh, &src, true, false);
+            (0..targets.len())
+                .map(|i| ws.target_value(&self.geo, self.mesh, i).0)
+                .collect()
+        }))
+    }
+
+    /// Exact distance between two surface points (early exit). Errors when they lie on
+    /// different connected components.
+    pub fn distance(&self, from: &SurfacePoint, to: &SurfacePoint) -> Result<f64, GeodesicError> {
+        check_point(self.mesh, from)?;
+        check_point(self.mesh, to)?;
+        check_same_component(self.mesh, &[*from, *to])?;
+        Ok(self.distances_to(from, std::slice::from_ref(to))?[0])
+    }
+
+    /// Runs a full propagation and keeps every window, so that distances at arbitrary
+    /// surface points ([`ExactField::distance_at`]) and shortest paths
+    /// ([`ExactField::path_to`]) can be read afterwards.
+    pub fn field(&self, sources: &[SurfacePoint]) -> Result<ExactField<'_, 'm>, GeodesicError> {
+        let src = self.sources(sources)?;
+        let mut ws = Workspace::default();
+        ws.run(&self.geo, self.mesh, &src, false, true);
+        Ok(ExactField::new(self, src, ws))
+    }
+
+    /// Propagation with window recording, stopped once `to` is settled; for paths.
+    pub(crate) fn field_until(
+        &self,
+        from: &SurfacePoint,
+        to: &SurfacePoint,
+    ) -> Result<ExactField<'_, 'm>, GeodesicError> {
+        let src = self.sources(std::slice::from_ref(from))?;
+        check_point(self.mesh, to)?;
+        check_same_component(self.mesh, &[*from, *to])?;
+        let mut ws = Workspace::default();
+        let tg = self.targets(std::slice::from_ref(to), &[true]);
+        ws.set_targets(&self.geo, tg);
+        ws.run(&self.geo, self.mesh, &src, true, true);
+        Ok(ExactField::new(self, src, ws))
+    }
+}
+
+fn normalized(b: [f64; 3]) -> [f64; 3] {
+    let b = [b[0].max(0.0), b[1].max(0.0), b[2].max(0.0)];
+    let s = b[0] + b[1] + b[2];
+    if s > 0.0 {
+        [b[0] / s, b[1] / s, b[2] / s]
+    } else {
+        [1.0 / 3.0; 3]
+    }
+}
+
+/// A propagated distance field with its windows: exact distances at any surface point
+/// and shortest paths back to the sources.
+#[derive(Debug)]
+pub struct ExactField<'s, 'm> {
+    solver: &'s ExactSolver<'m>,
+    pub(crate) sources: Vec<Source>,
+    pub(crate) ws: Workspace,
+    /// Popped windows grouped by face (CSR).
+    face_start: Vec<u32>,
+    face_windows: Vec<u32>,
+}
+
+impl<'s, 'm> ExactField<'s, 'm> {
+    fn new(solver: &'s ExactSolver<'m>, sources: Vec<Source>, ws: Workspace) -> Self {
+        let nf = solver.geo.faces.len();
+        let mut face_start = vec![0u32; nf + 1];
+        for &w in &ws.popped {
+            face_start[ws.windows[w as usize].face as usize + 1] += 1;
+        }
+        for f in 0..nf {
+            face_start[f + 1] += face_start[f];
+        }
+        let mut fill = face_start.clone();
+        let mut face_windows = vec![0u32; ws.popped.len()];
+        for &w in &ws.popped {
+            let f = ws.windows[w as usize].face as usize;
+            face_windows[fill[f] as usize] = w;
+            fill[f] += 1;
+        }
+        Self {
+            solver,
+            sources,
+            ws,
+            face_start,
+            face_windows,
+        }
+    }
+
+    /// The solver that produced this field.
+    pub fn solver(&self) -> &'s ExactSolver<'m> {
+        self.solver
+    }
+
+    /// Distance at every vertex.
+    pub fn vertex_distances(&self) -> &[f64] {
+        &self.ws.dist
+    }
+
+    /// Exact distance at a surface point, with where it came from.
+    pub(crate) fn evaluate(&self, p: &SurfacePoint) -> (f64, Origin, [f64; 3]) {
+        let mesh = self.solver.mesh;
+        let bary = normalized(p.bary);
+        if let Some(v) = p.as_vertex(mesh, 1e-12) {
+            return (self.ws.dist[v as usize], Origin::Vertex(v), bary);
+        }
+        let geo = &self.solver.geo;
+        let f = p.face as usize;
+        let fv = geo.faces[f];
+        let pos = mesh.positions();
+        let q = p.position(mesh);
+        let mut best = (f64::INFINITY, Origin::None);
+        for &c in &fv {
+            let d = self.ws.dist[c as usize] + (pos[c as usize] - q).norm();
+            if d < best.0 {
+                best = (d, Origin::Vertex(c));
+            }
+        }
+        for (si, s) in self.sources.iter().enumerate() {
+            if s.face == p.face {
+                let d = (SurfacePoint {
+                    face: s.face,
+                    bary: s.bary,
+                }
+                .position(mesh)
+                    - q)
+                    .norm();
+                if d < best.0 {
+                    best = (d, Origin::Source(si as u32));
+                }
+            }
+        }
+        let frames = [
+            geo.bary_to_frame(p.face, 0, &bary),
+            geo.bary_to_frame(p.face, 1, &bary),
+            geo.bary_to_frame(p.face, 2, &bary),
+        ];
+        for &wi in &self.face_windows[self.face_start[f] as usize..self.face_start[f + 1] as usize]
+        {
+            let w = &self.ws.windows[wi as usize];
+            let (d, _) = w.eval(frames[w.side as usize]);
+            if d < best.0 {
+                best = (d, Origin::Window(wi));
+            }
+        }
+        (best.0, best.1, bary)
+    }
+
+    /// Exact distance at any surface point (inside a face: from the windows crossing it).
+    pub fn distance_at(&self, p: &SurfacePoint) -> Result<f64, GeodesicError> {
+        check_point(self.solver.mesh, p)?;
+        Ok(self.evaluate(p).0)
+    }
+
+    /// The shortest path from the nearest source to `p`.
+    pub fn path_to(&self, p: &SurfacePoint) -> Result<crate::path::GeodesicPath, GeodesicError> {
+        check_point(self.solver.mesh, p)?;
+        crate::path::trace(self, p)
+    }
+
+    pub(crate) fn geo(&self) -> &Geometry {
+        &self.solver.geo
+    }
+}
+
+/// Matrix of exact geodesic distances between every pair of `points`: one propagation
+/// per point (in parallel with rayon), each stopped once every point is settled;
+/// symmetrised with the smaller of `d(i, j)` and `d(j, i)` (they agree to rounding).
+pub fn distance_matrix(
+    mesh: &TriMesh,
+    points: &[SurfacePoint],
+) -> Result<Vec<Vec<f64>>, GeodesicError> {
+    for p in points {
+        check_point(mesh, p)?;
+    }
+    check_same_component(mesh, points)?;
+    if points.is_empty() {
+        return Ok(Vec::new());
+    }
+    let solver = ExactSolver::new(mesh);
+    let rows: Result<Vec<Vec<f64>>, GeodesicError> = points
+        .par_iter()
+        .map(|src| solver.distances_to(src, points))
+        .collect();
+    let mut m = rows?;
+    for i in 0..m.len() {
+        m[i][i] = 0.0;
+        for j in 0..i {
+            let d = m[i][j].min(m[j][i]);
+            m[i][j] = d;
+            m[j][i] = d;
+        }
+    }
+    Ok(m)
+}

@@ -13,13 +13,23 @@ fn dir() -> PathBuf {
 fn check(name: &str, location: Location, ok: impl Fn(&K) -> bool) {
     let path = dir().join(name);
     let err = match read_mesh(&path) {
-        Ok(m) => panic!("{name}: expected an error, read {} faces", m.mesh.face_count()),
+        Ok(m) => panic!(
+            "{name}: expected an error, read {} faces",
+            m.mesh.face_count()
+        ),
         Err(e) => e,
     };
-    assert!(ok(&err.kind), "{name}: unexpected kind {:?} ({err})", err.kind);
+    assert!(
+        ok(&err.kind),
+        "{name}: unexpected kind {:?} ({err})",
+        err.kind
+    );
     assert_eq!(err.location, location, "{name}: wrong location ({err})");
     let shown = err.to_string();
-    assert!(shown.starts_with(&format!("{}:{location}: ", path.display())), "{shown}");
+    assert!(
+        shown.starts_with(&format!("{}:{location}: ", path.display())),
+        "{shown}"
+    );
     assert!(shown.contains("expected"), "{shown}");
 }
 
@@ -110,9 +120,20 @@ fn every_corpus_file_is_checked() {
 #[test]
 fn stl_corpus() {
     check("stl_empty_file.stl", Location::Byte(0), |k| *k == K::Empty);
-    check("stl_binary_count_exceeds_file.stl", Location::Byte(80), |k| {
-        matches!(k, K::CountExceedsFile { claimed: 10, max_possible: 2, .. })
-    });
+    check(
+        "stl_binary_count_exceeds_file.stl",
+        Location::Byte(80),
+        |k| {
+            matches!(
+                k,
+                K::CountExceedsFile {
+                    claimed: 10,
+                    max_possible: 2,
+                    ..
+                }
+            )
+        },
+    );
     check("stl_binary_short_header.stl", Location::Byte(50), |k| {
         matches!(k, K::UnexpectedEof { .. })
     });
@@ -124,21 +145,31 @@ fn stl_corpus() {
     check("stl_binary_inf_corner.stl", Location::Byte(170), |k| {
         *k == K::NonFiniteCoordinate { vertex: 5 }
     });
-    check("stl_binary_zero_triangles.stl", Location::Byte(84), |k| *k == K::Empty);
-    check("stl_ascii_bad_number.stl", Location::Line(4), |k| {
-        matches!(k, K::BadNumber { token, .. } if token == "abc")
+    check("stl_binary_zero_triangles.stl", Location::Byte(84), |k| {
+        *k == K::Empty
     });
-    check("stl_ascii_missing_endloop.stl", Location::Line(7), |k| {
-        matches!(k, K::Syntax { found, .. } if found == "endfacet")
-    });
+    check(
+        "stl_ascii_bad_number.stl",
+        Location::Line(4),
+        |k| matches!(k, K::BadNumber { token, .. } if token == "abc"),
+    );
+    check(
+        "stl_ascii_missing_endloop.stl",
+        Location::Line(7),
+        |k| matches!(k, K::Syntax { found, .. } if found == "endfacet"),
+    );
     check("stl_ascii_truncated.stl", Location::Line(11), |k| {
         matches!(k, K::UnexpectedEof { .. })
     });
-    check("stl_ascii_empty_solid.stl", Location::Line(2), |k| *k == K::Empty);
+    check("stl_ascii_empty_solid.stl", Location::Line(2), |k| {
+        *k == K::Empty
+    });
     check("stl_ascii_two_vertices.stl", Location::Line(6), |k| {
         *k == K::FaceTooSmall { vertices: 2 }
     });
-    check("stl_ascii_not_utf8.stl", Location::Line(3), |k| *k == K::NotUtf8);
+    check("stl_ascii_not_utf8.stl", Location::Line(3), |k| {
+        *k == K::NotUtf8
+    });
     check("stl_ascii_nan.stl", Location::Line(6), |k| {
         *k == K::NonFiniteCoordinate { vertex: 2 }
     });
@@ -146,34 +177,64 @@ fn stl_corpus() {
 
 #[test]
 fn ply_corpus() {
-    check("ply_bad_magic.ply", Location::Line(1), |k| matches!(k, K::BadHeader { .. }));
+    check("ply_bad_magic.ply", Location::Line(1), |k| {
+        matches!(k, K::BadHeader { .. })
+    });
     check("ply_no_end_header.ply", Location::Line(5), |k| {
         matches!(k, K::UnexpectedEof { .. })
     });
-    check("ply_bad_format.ply", Location::Line(2), |k| matches!(k, K::BadHeader { .. }));
+    check("ply_bad_format.ply", Location::Line(2), |k| {
+        matches!(k, K::BadHeader { .. })
+    });
     // 64 bytes of body hold at most 5 vertices of 12 bytes.
     check("ply_huge_vertex_count.ply", Location::Line(3), |k| {
-        matches!(k, K::CountExceedsFile { claimed: 4_000_000_000, max_possible: 5, .. })
+        matches!(
+            k,
+            K::CountExceedsFile {
+                claimed: 4_000_000_000,
+                max_possible: 5,
+                ..
+            }
+        )
     });
     check("ply_vertex_count_over_u32.ply", Location::Line(3), |k| {
-        *k == K::TooManyVertices { count: 5_000_000_000 }
+        *k == K::TooManyVertices {
+            count: 5_000_000_000,
+        }
     });
-    check("ply_unknown_property_type.ply", Location::Line(5), |k| {
-        matches!(k, K::UnsupportedPropertyType { property, ty, .. } if property == "y" && ty == "float128")
-    });
-    check("ply_missing_z.ply", Location::Line(3), |k| {
-        matches!(k, K::MissingProperty { property, .. } if property == "z")
-    });
+    check(
+        "ply_unknown_property_type.ply",
+        Location::Line(5),
+        |k| matches!(k, K::UnsupportedPropertyType { property, ty, .. } if property == "y" && ty == "float128"),
+    );
+    check(
+        "ply_missing_z.ply",
+        Location::Line(3),
+        |k| matches!(k, K::MissingProperty { property, .. } if property == "z"),
+    );
     // 9 header lines, 3 vertex lines, the face on line 13.
-    check("ply_ascii_index_out_of_range.ply", Location::Line(13), |k| {
-        matches!(k, K::IndexOutOfRange { index: 7, count: 3, .. })
-    });
+    check(
+        "ply_ascii_index_out_of_range.ply",
+        Location::Line(13),
+        |k| {
+            matches!(
+                k,
+                K::IndexOutOfRange {
+                    index: 7,
+                    count: 3,
+                    ..
+                }
+            )
+        },
+    );
     check("ply_ascii_nan.ply", Location::Line(11), |k| {
         *k == K::NonFiniteCoordinate { vertex: 1 }
     });
-    check("ply_ascii_bad_number.ply", Location::Line(11), |k| {
-        matches!(k, K::BadNumber { token, .. } if token == "x")
-    });
+    check(
+        "ply_ascii_bad_number.ply",
+        Location::Line(11),
+        |k| matches!(k, K::BadNumber { token, .. } if token == "x"),
+    );
     check("ply_face_two_vertices.ply", Location::Line(13), |k| {
         *k == K::FaceTooSmall { vertices: 2 }
     });
@@ -182,13 +243,17 @@ fn ply_corpus() {
     });
     // Vertices 36 bytes, face 0 13 bytes, face 1: count byte + two indices, third missing.
     let h = header_len("ply_binary_truncated_face.ply");
-    check("ply_binary_truncated_face.ply", Location::Byte(h + 36 + 13 + 1 + 8), |k| {
-        matches!(k, K::UnexpectedEof { .. })
-    });
+    check(
+        "ply_binary_truncated_face.ply",
+        Location::Byte(h + 36 + 13 + 1 + 8),
+        |k| matches!(k, K::UnexpectedEof { .. }),
+    );
     let h = header_len("ply_binary_big_endian_inf.ply");
-    check("ply_binary_big_endian_inf.ply", Location::Byte(h + 24), |k| {
-        *k == K::NonFiniteCoordinate { vertex: 2 }
-    });
+    check(
+        "ply_binary_big_endian_inf.ply",
+        Location::Byte(h + 24),
+        |k| *k == K::NonFiniteCoordinate { vertex: 2 },
+    );
     check("ply_no_faces.ply", Location::Line(12), |k| *k == K::Empty);
     check("ply_ascii_truncated.ply", Location::Line(13), |k| {
         matches!(k, K::UnexpectedEof { .. })
@@ -198,60 +263,128 @@ fn ply_corpus() {
 #[test]
 fn obj_corpus() {
     check("obj_index_zero.obj", Location::Line(4), |k| {
-        matches!(k, K::IndexOutOfRange { index: 0, count: 3, .. })
+        matches!(
+            k,
+            K::IndexOutOfRange {
+                index: 0,
+                count: 3,
+                ..
+            }
+        )
     });
     check("obj_negative_index_too_far.obj", Location::Line(4), |k| {
-        matches!(k, K::IndexOutOfRange { index: -4, count: 3, .. })
+        matches!(
+            k,
+            K::IndexOutOfRange {
+                index: -4,
+                count: 3,
+                ..
+            }
+        )
     });
-    check("obj_vertex_two_numbers.obj", Location::Line(2), |k| matches!(k, K::Syntax { .. }));
-    check("obj_nan.obj", Location::Line(3), |k| *k == K::NonFiniteCoordinate { vertex: 2 });
+    check("obj_vertex_two_numbers.obj", Location::Line(2), |k| {
+        matches!(k, K::Syntax { .. })
+    });
+    check("obj_nan.obj", Location::Line(3), |k| {
+        *k == K::NonFiniteCoordinate { vertex: 2 }
+    });
     check("obj_no_faces.obj", Location::Line(4), |k| *k == K::Empty);
     check("obj_face_two_vertices.obj", Location::Line(4), |k| {
         *k == K::FaceTooSmall { vertices: 2 }
     });
     check("obj_not_utf8.obj", Location::Line(4), |k| *k == K::NotUtf8);
-    check("obj_bad_index.obj", Location::Line(4), |k| {
-        matches!(k, K::BadNumber { token, .. } if token == "3q")
-    });
+    check(
+        "obj_bad_index.obj",
+        Location::Line(4),
+        |k| matches!(k, K::BadNumber { token, .. } if token == "3q"),
+    );
 }
 
 #[test]
 fn off_corpus() {
-    check("off_bad_header.off", Location::Line(1), |k| matches!(k, K::BadHeader { .. }));
+    check("off_bad_header.off", Location::Line(1), |k| {
+        matches!(k, K::BadHeader { .. })
+    });
     // 6 bytes left after the counts line hold one "0 0 0\n" vertex.
     check("off_counts_exceed_file.off", Location::Line(2), |k| {
-        matches!(k, K::CountExceedsFile { claimed: 1_000_000, max_possible: 1, .. })
+        matches!(
+            k,
+            K::CountExceedsFile {
+                claimed: 1_000_000,
+                max_possible: 1,
+                ..
+            }
+        )
     });
-    check("off_truncated_faces.off", Location::Line(7), |k| {
-        matches!(k, K::UnexpectedEof { expected } if expected == "face 2 of 2")
-    });
+    check(
+        "off_truncated_faces.off",
+        Location::Line(7),
+        |k| matches!(k, K::UnexpectedEof { expected } if expected == "face 2 of 2"),
+    );
     check("off_index_out_of_range.off", Location::Line(6), |k| {
-        matches!(k, K::IndexOutOfRange { index: 3, count: 3, .. })
+        matches!(
+            k,
+            K::IndexOutOfRange {
+                index: 3,
+                count: 3,
+                ..
+            }
+        )
     });
-    check("off_inf.off", Location::Line(5), |k| *k == K::NonFiniteCoordinate { vertex: 1 });
+    check("off_inf.off", Location::Line(5), |k| {
+        *k == K::NonFiniteCoordinate { vertex: 1 }
+    });
     check("off_face_missing_indices.off", Location::Line(6), |k| {
         matches!(k, K::Syntax { .. })
     });
-    check("off_bad_count.off", Location::Line(2), |k| {
-        matches!(k, K::BadNumber { token, .. } if token == "one")
-    });
+    check(
+        "off_bad_count.off",
+        Location::Line(2),
+        |k| matches!(k, K::BadNumber { token, .. } if token == "one"),
+    );
 }
 
 #[test]
 fn glb_corpus() {
-    check("glb_bad_magic.glb", Location::Byte(0), |k| matches!(k, K::BadHeader { .. }));
-    check("glb_version_1.glb", Location::Byte(4), |k| matches!(k, K::BadHeader { .. }));
-    check("glb_length_exceeds_file.glb", Location::Byte(8), |k| {
-        matches!(k, K::CountExceedsFile { claimed: 100_000, .. })
+    check("glb_bad_magic.glb", Location::Byte(0), |k| {
+        matches!(k, K::BadHeader { .. })
     });
-    check("glb_bad_json.glb", Location::Byte(20), |k| matches!(k, K::BadJson { .. }));
+    check("glb_version_1.glb", Location::Byte(4), |k| {
+        matches!(k, K::BadHeader { .. })
+    });
+    check("glb_length_exceeds_file.glb", Location::Byte(8), |k| {
+        matches!(
+            k,
+            K::CountExceedsFile {
+                claimed: 100_000,
+                ..
+            }
+        )
+    });
+    check("glb_bad_json.glb", Location::Byte(20), |k| {
+        matches!(k, K::BadJson { .. })
+    });
     let b = glb_bin_start("glb_accessor_exceeds_view.glb");
     check("glb_accessor_exceeds_view.glb", Location::Byte(b), |k| {
-        matches!(k, K::CountExceedsFile { claimed: 1000, max_possible: 3, .. })
+        matches!(
+            k,
+            K::CountExceedsFile {
+                claimed: 1000,
+                max_possible: 3,
+                ..
+            }
+        )
     });
     let b = glb_bin_start("glb_index_out_of_range.glb");
     check("glb_index_out_of_range.glb", Location::Byte(b), |k| {
-        matches!(k, K::IndexOutOfRange { index: 9, count: 3, .. })
+        matches!(
+            k,
+            K::IndexOutOfRange {
+                index: 9,
+                count: 3,
+                ..
+            }
+        )
     });
     check("glb_external_buffer.glb", Location::Byte(20), |k| {
         matches!(k, K::Unsupported { .. })

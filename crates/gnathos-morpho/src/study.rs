@@ -1,0 +1,681 @@
+//! The study: manifest (`docs/study-manifest.md`), loading, and the whole analysis.
+//!
+//! [`Manifest::from_file`] parses and checks the manifest, listing every problem at once.
+//! [`load_study`] reads every landmark file (any format gnathos reads), converts a file that
+//! *declares* other units or another frame to the manifest's, assumes the manifest's for a file
+//! that declares nothing, and validates every set against the scheme (all problems in one
+//! error). [`run_study`] snaps, checks sides, measures every marking and the consensus, and
+//! computes precision, local and global ratios, summaries, asymmetry and LR averages.
+//! Meshes are loaded by a caller-supplied function (the CLI passes `gnathos_io::read_mesh`),
+//! so this crate parses no mesh file itself.
+
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+
+use gnathos_io::landmarks::read_landmarks;
+use gnathos_mesh::{Frame, LandmarkSet, TriMesh, Units};
+use nalgebra::Point3;
+use serde::{Deserialize, Serialize};
+
+use crate::measure::{measure_pairs, DistanceMethod, MeasureError, SpecimenMeasurements};
+use crate::observers::{consensus, precision, Observation, PrecisionReport, SpecimenObservations};
+use crate::ratios::{
+    asymmetry, global_ratios, local_ratio_averages, summarize, AsymmetryRecord, GlobalRatioRecord,
+    LocalRatioAverage, LocalRatioRecord, RatioSummary,
+};
+use crate::scheme::{Scheme, SchemeError};
+use crate::sides::{check_sides, SideCheck, SideCheckOptions};
+use crate::snap::{SnapError, SnapOptions};
+
+/// The manifest as written (`study.toml`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Manifest {
+    /// Free text.
+    pub name: String,
+    /// `paper31` or a path to a scheme TOML.
+    pub scheme: String,
+    /// `mm`, `cm` or `m`.
+    pub units: String,
+    /// `RAS` or `LPS`.
+    pub frame: String,
+    /// Optional override of the reference pair.
+    #[serde(default)]
+    pub reference_pair: Option<[String; 2]>,
+    /// Specimens.
+    pub specimens: Vec<SpecimenEntry>,
+}
+
+/// One specimen of the manifest.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpecimenEntry {
+    /// Unique id.
+    pub id: String,
+    /// Mesh path.
+    pub mesh: PathBuf,
+    /// True landmark positions (synthetic data).
+    #[serde(default)]
+    pub truth: Option<PathBuf>,
+    /// Generator parameters (synthetic data).
+    #[serde(default)]
+    pub parameters: Option<PathBuf>,
+    /// Markings.
+    #[serde(default)]
+    pub observations: Vec<ObservationEntry>,
+}
+
+/// One marking of the manifest.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObservationEntry {
+    /// Observer name.
+    pub observer: String,
+    /// Session (1-based).
+    pub session: u32,
+    /// Landmark file.
+    pub landmarks: PathBuf,
+}
+
+/// A checked manifest with resolved paths.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CheckedManifest {
+    /// As written, paths resolved against the manifest's folder.
+    pub manifest: Manifest,
+    /// The manifest file.
+    pub path: PathBuf,
+    /// The scheme.
+    pub scheme: Scheme,
+    /// Units.
+    pub units: Units,
+    /// Frame.
+    pub frame: Frame,
+}
+
+/// Study errors.
+#[derive(Debug, thiserror::Error)]
+pub enum StudyError {
+    /// The manifest could not be read.
+    #[error("cannot read study manifest {}: {source}", path.display())]
+    Io {
+        /// File.
+        path: PathBuf,
+        /// OS error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// TOML syntax or structure.
+    #[error("{}: {message}", path.display())]
+    Toml {
+        /// File.
+        path: PathBuf,
+        /// Parser message with line and column.
+        message: String,
+    },
+    /// Every problem found.
+    #[error("{}: {} problem(s):\n  - {}", path.display(), problems.len(), problems.join("\n  - "))]
+    Invalid {
+        /// File.
+        path: PathBuf,
+        /// Problems.
+        problems: Vec<String>,
+    },
+    /// A mesh could not be loaded.
+    #[error("specimen {specimen}: cannot load mesh {}: {message}", path.display())]
+    Mesh {
+        /// Specimen.
+        specimen: String,
+        /// Mesh path.
+        path: PathBuf,
+        /// Loader message.
+        message: String,
+    },
+    /// Snapping refused a set.
+    #[error(transparent)]
+    Snap(#[from] SnapError),
+    /// Measuring failed.
+    #[error(transparent)]
+    Measure(#[from] MeasureError),
+}
+
+impl Manifest {
+    /// Reads and checks a manifest (every problem listed in one error).
+    pub fn from_file(path: &Path) -> Result<CheckedManifest, StudyError> {
+        let text = std::fs::read_to_string(path).map_err(|source| StudyError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::from_str_at(&text, path)
+    }
+
+    /// Parses and checks manifest text; `path` locates relative files and names errors.
+    pub fn from_str_at(text: &str, path: &Path) -> Result<CheckedManifest, StudyError> {
+        let mut m: Manifest = toml::from_str(text).map_err(|e| StudyError::Toml {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        let mut problems = Vec::new();
+        let units = m
+            .units
+            .parse::<Units>()
+            .map_err(|e| problems.push(e.to_string()))
+            .ok();
+        let frame = m
+            .frame
+            .parse::<Frame>()
+            .map_err(|e| problems.push(e.to_string()))
+            .ok();
+        let scheme = match Scheme::resolve(&m.scheme, &base) {
+            Ok(s) => Some(s),
+            Err(e) => {
+                problems.push(format!("scheme: {e}"));
+                None
+            }
+        };
+        if let (Some(s), Some(r)) = (&scheme, &m.reference_pair) {
+            for id in r {
+                if s.def(id).is_none() {
+                    problems.push(format!(
+                        "reference_pair names '{id}', unknown to scheme '{}'",
+                        s.name
+                    ));
+                }
+            }
+        }
+        if m.specimens.is_empty() {
+            problems.push("no [[specimens]]".into());
+        }
+        let mut ids = BTreeSet::new();
+        let mut first_keys: Option<(String, BTreeSet<(String, u32)>)> = None;
+        for s in &mut m.specimens {
+            if !ids.insert(s.id.clone()) {
+                problems.push(format!("specimen id '{}' is used twice", s.id));
+            }
+            s.mesh = base.join(&s.mesh);
+            if !s.mesh.is_file() {
+                problems.push(format!(
+                    "specimen {}: mesh {} does not exist",
+                    s.id,
+                    s.mesh.display()
+                ));
+            }
+            for p in [&mut s.truth, &mut s.parameters].into_iter().flatten() {
+                *p = base.join(&*p);
+                if !p.is_file() {
+                    problems.push(format!(
+                        "specimen {}: file {} does not exist",
+                        s.id,
+                        p.display()
+                    ));
+                }
+            }
+            let mut keys = BTreeSet::new();
+            for o in &mut s.observations {
+                o.landmarks = base.join(&o.landmarks);
+                if !o.landmarks.is_file() {
+                    problems.push(format!(
+                        "specimen {}: landmark file {} does not exist",
+                        s.id,
+                        o.landmarks.display()
+                    ));
+                }
+                if o.session == 0 {
+                    problems.push(format!(
+                        "specimen {}: observer {} has session 0; sessions are 1-based",
+                        s.id, o.observer
+                    ));
+                }
+                if !keys.insert((o.observer.clone(), o.session)) {
+                    problems.push(format!(
+                        "specimen {}: observer {} session {} is listed twice",
+                        s.id, o.observer, o.session
+                    ));
+                }
+            }
+            if s.observations.is_empty() {
+                problems.push(format!("specimen {}: no [[specimens.observations]]", s.id));
+            }
+            match &first_keys {
+                None => first_keys = Some((s.id.clone(), keys)),
+                Some((fid, fk)) if *fk != keys => {
+                    let show = |k: &BTreeSet<(String, u32)>| {
+                        k.iter()
+                            .map(|(o, s)| format!("{o}/s{s}"))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    };
+                    problems.push(format!("specimen {} has observations [{}] but specimen {fid} has [{}]: every specimen needs the same (observer, session) pairs", s.id, show(&keys), show(fk)));
+                }
+                _ => {}
+            }
+        }
+        match (problems.is_empty(), scheme, units, frame) {
+            (true, Some(scheme), Some(units), Some(frame)) => Ok(CheckedManifest {
+                manifest: m,
+                path: path.to_path_buf(),
+                scheme,
+                units,
+                frame,
+            }),
+            _ => Err(StudyError::Invalid {
+                path: path.to_path_buf(),
+                problems,
+            }),
+        }
+    }
+}
+
+/// A loaded study: every marking, converted to the manifest's frame and units, validated.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadedStudy {
+    /// The manifest.
+    pub checked: CheckedManifest,
+    /// Markings per specimen, in manifest order.
+    pub specimens: Vec<SpecimenObservations>,
+}
+
+/// Converts a set to the given frame and units (declared ones are converted; undeclared assumed).
+pub fn convert_set(set: &LandmarkSet, frame: Frame, units: Units) -> LandmarkSet {
+    let scale = set.units.map_or(1.0, |u| u.to_mm() / units.to_mm());
+    let from = set.frame.unwrap_or(frame);
+    let mut out = LandmarkSet::new();
+    out.frame = Some(frame);
+    out.units = Some(units);
+    for l in &set.landmarks {
+        out.push(
+            l.id.clone(),
+            l.position
+                .map(|p| from.convert(frame, Point3::from(p.coords * scale))),
+        );
+    }
+    out
+}
+
+/// Reads every landmark file of a checked manifest (every problem in one error).
+pub fn load_study(checked: CheckedManifest) -> Result<LoadedStudy, StudyError> {
+    let mut problems = Vec::new();
+    let mut specimens = Vec::new();
+    for s in &checked.manifest.specimens {
+        let mut observations = Vec::new();
+        for o in &s.observations {
+            let sets = match read_landmarks(&o.landmarks) {
+                Ok(v) => v,
+                Err(e) => {
+                    problems.push(e.to_string());
+                    continue;
+                }
+            };
+            let set = if sets.len() == 1 {
+                sets.into_iter().next().map(|n| n.set)
+            } else {
+                let found = sets
+                    .iter()
+                    .position(|n| n.name.as_deref() == Some(s.id.as_str()));
+                match found {
+                    Some(i) => sets.into_iter().nth(i).map(|n| n.set),
+                    None => {
+                        problems.push(format!(
+                            "{}: holds {} landmark sets and none is named '{}'",
+                            o.landmarks.display(),
+                            sets.len(),
+                            s.id
+                        ));
+                        None
+                    }
+                }
+            };
+            let Some(set) = set else { continue };
+            let set = convert_set(&set, checked.frame, checked.units);
+            if let Err(e) = checked
+                .scheme
+                .validate(&set, &o.landmarks.display().to_string())
+            {
+                problems.push(e.to_string());
+            }
+            observations.push(Observation {
+                observer: o.observer.clone(),
+                session: o.session,
+                set,
+            });
+        }
+        specimens.push(SpecimenObservations {
+            specimen: s.id.clone(),
+            observations,
+        });
+    }
+    if problems.is_empty() {
+        Ok(LoadedStudy { checked, specimens })
+    } else {
+        Err(StudyError::Invalid {
+            path: checked.path.clone(),
+            problems,
+        })
+    }
+}
+
+/// Options of [`run_study`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StudyOptions {
+    /// Length method.
+    pub method: DistanceMethod,
+    /// Snapping thresholds.
+    pub snap: SnapOptions,
+    /// Side check options (`up` for meshes in arbitrary frames).
+    pub sides: SideCheckOptions,
+}
+
+impl Default for StudyOptions {
+    fn default() -> Self {
+        Self {
+            method: DistanceMethod::Exact,
+            snap: SnapOptions::default(),
+            sides: SideCheckOptions::default(),
+        }
+    }
+}
+
+/// Snapping and side check of one marking.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MarkingCheck {
+    /// Specimen.
+    pub specimen: String,
+    /// Observer (`consensus` for the mean).
+    pub observer: String,
+    /// Session (0 for the consensus).
+    pub session: u32,
+    /// Largest snap offset (mm).
+    pub max_snap_offset_mm: f64,
+    /// Landmarks moved more than the warning threshold.
+    pub snap_warnings: Vec<(String, f64)>,
+    /// Side check, when it could run.
+    pub sides: Option<SideCheck>,
+}
+
+/// Everything a study computes; serialises to JSON, tables via [`StudyResults::write_tables`].
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StudyResults {
+    /// Study name.
+    pub name: String,
+    /// Scheme name.
+    pub scheme: String,
+    /// Length method.
+    pub method: DistanceMethod,
+    /// The reference pair used.
+    pub reference_pair: [String; 2],
+    /// Observer precision and the reference-pair choice.
+    pub precision: PrecisionReport,
+    /// Snap and side checks.
+    pub checks: Vec<MarkingCheck>,
+    /// Every local ratio (markings and consensus).
+    pub local_ratios: Vec<LocalRatioRecord>,
+    /// Every global ratio.
+    pub global_ratios: Vec<GlobalRatioRecord>,
+    /// GR summaries over the observers' markings (consensus excluded).
+    pub summaries: Vec<RatioSummary>,
+    /// GR summaries of the consensus markings.
+    pub consensus_summaries: Vec<RatioSummary>,
+    /// Left/right asymmetry.
+    pub asymmetry: Vec<AsymmetryRecord>,
+    /// LR averages per observer × session (Figure 7).
+    pub local_ratio_averages: Vec<LocalRatioAverage>,
+}
+
+/// Observer name used for consensus records.
+pub const CONSENSUS: &str = "consensus";
+
+fn records_of(
+    specimen: &str,
+    observer: &str,
+    session: u32,
+    m: &SpecimenMeasurements,
+) -> Vec<LocalRatioRecord> {
+    m.pairs
+        .iter()
+        .filter_map(|p| {
+            Some(LocalRatioRecord {
+                specimen: specimen.into(),
+                observer: observer.into(),
+                session,
+                side: p.side,
+                pair: p.pair.clone(),
+                length: p.length?,
+                euclidean: p.euclidean,
+                local_ratio: p.local_ratio?,
+            })
+        })
+        .collect()
+}
+
+/// Runs the analysis; `load_mesh` loads a mesh file (its frame/units default to the manifest's).
+pub fn run_study(
+    study: &LoadedStudy,
+    load_mesh: &dyn Fn(&Path) -> Result<TriMesh, String>,
+    options: &StudyOptions,
+) -> Result<StudyResults, StudyError> {
+    let c = &study.checked;
+    let scheme = &c.scheme;
+    let prec = precision(scheme, &study.specimens, c.manifest.reference_pair.as_ref());
+    let reference = prec
+        .reference
+        .as_ref()
+        .map(|r| r.pair.clone())
+        .unwrap_or_else(|| scheme.reference_pair.clone());
+    let mut checks = Vec::new();
+    let mut local = Vec::new();
+    for (entry, obs) in c.manifest.specimens.iter().zip(&study.specimens) {
+        let mut mesh = load_mesh(&entry.mesh).map_err(|message| StudyError::Mesh {
+            specimen: entry.id.clone(),
+            path: entry.mesh.clone(),
+            message,
+        })?;
+        if mesh.frame().is_none() {
+            mesh.set_frame(Some(c.frame));
+        }
+        if mesh.units().is_none() {
+            mesh.set_units(Some(c.units));
+        }
+        let (cons, _) = consensus(
+            &obs.observations,
+            Some(&mesh),
+            &options.snap,
+            &format!("specimen {} consensus", entry.id),
+        )?;
+        let markings = obs
+            .observations
+            .iter()
+            .map(|o| (o.observer.as_str(), o.session, &o.set))
+            .chain(std::iter::once((CONSENSUS, 0, &cons)));
+        for (observer, session, set) in markings {
+            let ctx = format!("specimen {} {observer} s{session}", entry.id);
+            let (m, report) = measure_pairs(
+                &mesh,
+                set,
+                scheme,
+                Some(&reference),
+                options.method,
+                &options.snap,
+                &ctx,
+            )?;
+            let sides = check_sides(set, scheme, Some(&mesh), &options.sides, &ctx).ok();
+            checks.push(MarkingCheck {
+                specimen: entry.id.clone(),
+                observer: observer.into(),
+                session,
+                max_snap_offset_mm: report.max_offset_mm,
+                snap_warnings: report.warnings.clone(),
+                sides,
+            });
+            local.extend(records_of(&entry.id, observer, session, &m));
+        }
+    }
+    let grs = global_ratios(&local);
+    let (cons_gr, obs_gr): (Vec<_>, Vec<_>) =
+        grs.iter().cloned().partition(|g| g.observer == CONSENSUS);
+    let obs_local: Vec<LocalRatioRecord> = local
+        .iter()
+        .filter(|r| r.observer != CONSENSUS)
+        .cloned()
+        .collect();
+    Ok(StudyResults {
+        name: c.manifest.name.clone(),
+        scheme: scheme.name.clone(),
+        method: options.method,
+        summaries: summarize(&obs_gr, &reference),
+        consensus_summaries: summarize(&cons_gr, &reference),
+        reference_pair: reference,
+        precision: prec,
+        checks,
+        asymmetry: asymmetry(&local),
+        local_ratio_averages: local_ratio_averages(&obs_local),
+        global_ratios: grs,
+        local_ratios: local,
+    })
+}
+
+fn opt(x: Option<f64>) -> String {
+    x.map(|v| format!("{v}")).unwrap_or_default()
+}
+
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+impl StudyResults {
+    /// The tables as (file name, CSV text).
+    pub fn tables(&self) -> Vec<(&'static str, String)> {
+        let f = csv_field;
+        let mut lr = String::from(
+            "specimen,observer,session,side,pair_a,pair_b,length_mm,euclidean_mm,local_ratio\n",
+        );
+        for r in &self.local_ratios {
+            lr += &format!(
+                "{},{},{},{},{},{},{},{},{}\n",
+                f(&r.specimen),
+                f(&r.observer),
+                r.session,
+                r.side.as_str(),
+                f(&r.pair[0]),
+                f(&r.pair[1]),
+                r.length,
+                opt(r.euclidean),
+                r.local_ratio
+            );
+        }
+        let mut gr = String::from(
+            "specimen_a,specimen_b,observer,session,side,pair_a,pair_b,global_ratio\n",
+        );
+        for r in &self.global_ratios {
+            gr += &format!(
+                "{},{},{},{},{},{},{},{}\n",
+                f(&r.specimen_a),
+                f(&r.specimen_b),
+                f(&r.observer),
+                r.session,
+                r.side.as_str(),
+                f(&r.pair[0]),
+                f(&r.pair[1]),
+                r.global_ratio
+            );
+        }
+        let mut su = String::from("markings,scope,count,max_abs_deviation,rms_deviation\n");
+        for (what, v) in [
+            ("observers", &self.summaries),
+            ("consensus", &self.consensus_summaries),
+        ] {
+            for s in v {
+                su += &format!(
+                    "{what},{},{},{},{}\n",
+                    s.scope,
+                    s.count,
+                    opt(s.max_abs_deviation),
+                    opt(s.rms_deviation)
+                );
+            }
+        }
+        let mut asy =
+            String::from("specimen,observer,session,pair_a,pair_b,left_mm,right_mm,asymmetry\n");
+        for r in &self.asymmetry {
+            asy += &format!(
+                "{},{},{},{},{},{},{},{}\n",
+                f(&r.specimen),
+                f(&r.observer),
+                r.session,
+                f(&r.pair[0]),
+                f(&r.pair[1]),
+                r.left,
+                r.right,
+                r.asymmetry
+            );
+        }
+        let mut avg =
+            String::from("observer,session,side,pair_a,pair_b,count,mean_local_ratio,sd\n");
+        for r in &self.local_ratio_averages {
+            avg += &format!(
+                "{},{},{},{},{},{},{},{}\n",
+                f(&r.observer),
+                r.session,
+                r.side.as_str(),
+                f(&r.pair[0]),
+                f(&r.pair[1]),
+                r.count,
+                r.mean,
+                opt(r.sd)
+            );
+        }
+        let mut pr = String::from(
+            "id,rank,markings,sd_x,sd_y,sd_z,radial_sd,intra_tem_pooled,inter_tem,icc_inter\n",
+        );
+        for l in &self.precision.landmarks {
+            pr += &format!(
+                "{},{},{},{},{},{},{},{},{},{}\n",
+                f(&l.id),
+                l.rank,
+                l.markings,
+                opt(l.sd_axis[0]),
+                opt(l.sd_axis[1]),
+                opt(l.sd_axis[2]),
+                opt(l.radial_sd),
+                opt(l.intra_tem_pooled),
+                opt(l.inter_tem),
+                opt(l.icc_inter)
+            );
+        }
+        vec![
+            ("local_ratios.csv", lr),
+            ("global_ratios.csv", gr),
+            ("summaries.csv", su),
+            ("asymmetry.csv", asy),
+            ("local_ratio_averages.csv", avg),
+            ("precision.csv", pr),
+        ]
+    }
+
+    /// Writes `results.json` and the CSV tables into `dir` (created if needed).
+    pub fn write_tables(&self, dir: &Path) -> std::io::Result<Vec<PathBuf>> {
+        std::fs::create_dir_all(dir)?;
+        let mut written = Vec::new();
+        let json = serde_json::to_string_pretty(self).map_err(std::io::Error::other)?;
+        for (name, text) in std::iter::once(("results.json", json)).chain(self.tables()) {
+            let p = dir.join(name);
+            let tmp = dir.join(format!(".{name}.tmp"));
+            std::fs::write(&tmp, text)?;
+            std::fs::rename(&tmp, &p)?;
+            written.push(p);
+        }
+        Ok(written)
+    }
+}
+
+impl From<SchemeError> for StudyError {
+    fn from(e: SchemeError) -> Self {
+        StudyError::Invalid {
+            path: PathBuf::new(),
+            problems: vec![e.to_string()],
+        }
+    }
+}

@@ -1,8 +1,8 @@
 //! Heat-method speed: set-up (Laplacian, intrinsic Delaunay flips, factorizations) and one
 //! solve, on geodesic spheres of 20k and 1M vertices and the real mandibles.
 //!
-//! Run by hand: `cargo bench -p gnathos-geodesic --bench heat` (add `-- 1m` to include the
-//! 1M-vertex sphere; its set-up takes seconds and GBs).
+//! Run by hand: `cargo bench -p gnathos-geodesic --bench heat` (set `HEAT_BENCH_1M=1` to
+//! include the 1M-vertex sphere; its set-up takes seconds and GBs).
 
 #[path = "../tests/common_heat/mod.rs"]
 mod common_heat;
@@ -44,7 +44,7 @@ fn real(name: &str) -> Option<TriMesh> {
 /// V = 10 n² + 2: n = 46 → 21,162 vertices; n = 316 → 998,562.
 #[divan::bench(args = [46, 316], sample_count = 5, sample_size = 1)]
 fn setup_sphere(b: Bencher, n: usize) {
-    if n == 316 && !std::env::args().any(|a| a == "1m") {
+    if n == 316 && std::env::var_os("HEAT_BENCH_1M").is_none() {
         return;
     }
     let mesh = sphere(n);
@@ -53,7 +53,7 @@ fn setup_sphere(b: Bencher, n: usize) {
 
 #[divan::bench(args = [46, 316], sample_count = 10)]
 fn solve_sphere(b: Bencher, n: usize) {
-    if n == 316 && !std::env::args().any(|a| a == "1m") {
+    if n == 316 && std::env::var_os("HEAT_BENCH_1M").is_none() {
         return;
     }
     let mesh = sphere(n);

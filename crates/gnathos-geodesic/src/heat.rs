@@ -39,8 +39,23 @@
 //!   values towards the truth.
 //!
 //! Distances are in mesh units (mm), `f64::INFINITY` on vertices that no face uses or that
-//! lie on components without a source. The method is approximate: see `docs/performance.md`
-//! for its error against exact distances on real mandibles.
+//! lie on components without a source.
+//!
+//! ## Accuracy (approximate method)
+//! Mean relative error against exact MMP distances (pygeodesic) on the real mandibles of
+//! `shared/data/real`, 3 sources × ~400 targets each (`tests/heat_real.rs`, `HEAT_TABLE=1`):
+//!
+//! | mesh (V) | cotan m=0.5 | cotan m=1 | iDT m=0.25 | iDT m=0.5 | **iDT m=1** | iDT m=2 |
+//! |---|---|---|---|---|---|---|
+//! | CorticalBone (21,472) | 3.8 % | 4.0 % | 3.8 % | 3.8 % | 4.0 % (max 8.8 mm) | 4.6 % |
+//! | Bone_A (18,113) | 2.5 % | 1.8 % | 2.4 % | 1.7 % | 1.6 % (max 5.0 mm) | 2.1 % |
+//! | Sapien (5,000) | 7.1 % | 1.8 % | 1.7 % | 1.4 % | 2.2 % (max 9.2 mm) | 3.2 % |
+//! | Arago13 (5,000) | 4.4 % | 2.8 % | 2.2 % | 2.4 % | 3.3 % (max 11.4 mm) | 4.5 % |
+//! | Mauer (5,000) | 2.6 % | 2.5 % | 2.0 % | 2.1 % | 2.8 % (max 11.9 mm) | 3.7 % |
+//!
+//! Intrinsic Delaunay makes short time steps usable (plain cotan blows up below m = 1:
+//! 18 % on Sapien at m = 0.25); with it, m = 0.5 is the best single choice on these meshes.
+//! Exact geodesics remain the default elsewhere in gnathos.
 //!
 //! ```
 //! use gnathos_geodesic::heat::{HeatOptions, HeatSolver};

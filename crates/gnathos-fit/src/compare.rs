@@ -137,35 +137,73 @@ pub fn unsigned_distances(mesh: &TriMesh, points: &[Point3<f64>]) -> Vec<f64> {
     distances_with(mesh, points, |_, c| c.distance)
 }
 
-/// Parallel closest-point driver. Within a chunk consecutive queries are usually close, so
-/// the previous hit bounds the search (`d(p) ≤ ‖p − c_prev‖`, c_prev being on the surface).
+/// Parallel closest-point driver. Queries are visited in Morton (Z-curve) order of their
+/// positions so consecutive queries touch the same BVH nodes (cache reuse on large meshes);
+/// results are written back in input order.
 fn distances_with(
     mesh: &TriMesh,
     points: &[Point3<f64>],
     value: impl Fn(&Point3<f64>, ClosestPoint) -> f64 + Sync,
 ) -> Vec<f64> {
     let bvh = mesh.bvh();
-    let mut out = vec![f64::NAN; points.len()];
-    out.par_chunks_mut(CHUNK)
-        .zip(points.par_chunks(CHUNK))
-        .for_each(|(out, pts)| {
-            let mut prev: Option<Point3<f64>> = None;
-            for (o, p) in out.iter_mut().zip(pts) {
-                let hit = match prev {
-                    Some(c) => {
-                        let bound = (p - c).norm() * (1.0 + 1e-9) + 1e-12;
-                        bvh.closest_point_within(p, bound)
-                            .or_else(|| bvh.closest_point(p))
-                    }
-                    None => bvh.closest_point(p),
-                };
-                if let Some(c) = hit {
-                    prev = Some(c.position);
+    let order = morton_order(points);
+    let mut sorted = vec![f64::NAN; points.len()];
+    sorted
+        .par_chunks_mut(CHUNK)
+        .zip(order.par_chunks(CHUNK))
+        .for_each(|(out, idx)| {
+            for (o, &i) in out.iter_mut().zip(idx) {
+                let p = &points[i as usize];
+                if let Some(c) = bvh.closest_point(p) {
                     *o = value(p, c);
                 }
             }
         });
+    let mut out = vec![f64::NAN; points.len()];
+    for (&i, v) in order.iter().zip(sorted) {
+        out[i as usize] = v;
+    }
     out
+}
+
+/// Indices of `points` sorted by their 63-bit Morton code in the points' bounding box.
+fn morton_order(points: &[Point3<f64>]) -> Vec<u32> {
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for p in points {
+        for k in 0..3 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    let scale: Vec<f64> = (0..3)
+        .map(|k| {
+            let e = hi[k] - lo[k];
+            if e > 0.0 && e.is_finite() {
+                ((1u64 << 21) - 1) as f64 / e
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    let spread = |mut x: u64| {
+        x &= 0x1f_ffff;
+        x = (x | x << 32) & 0x1f00000000ffff;
+        x = (x | x << 16) & 0x1f0000ff0000ff;
+        x = (x | x << 8) & 0x100f00f00f00f00f;
+        x = (x | x << 4) & 0x10c30c30c30c30c3;
+        (x | x << 2) & 0x1249249249249249
+    };
+    let mut keyed: Vec<(u64, u32)> = points
+        .par_iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let q = |k: usize| spread(((p[k] - lo[k]) * scale[k]).clamp(0.0, 2097151.0) as u64);
+            (q(0) | q(1) << 1 | q(2) << 2, i as u32)
+        })
+        .collect();
+    keyed.par_sort_unstable_by_key(|k| k.0);
+    keyed.into_iter().map(|k| k.1).collect()
 }
 
 /// Options of [`compare_meshes`].

@@ -3,7 +3,9 @@
 //! inside/outside test (winding number), percentiles by hand, JSON key names.
 mod common;
 use common::*;
-use gnathos_fit::{compare_meshes, percentile, CompareOptions, DistanceStats, SignedDistanceField, SurfaceFeature};
+use gnathos_fit::{
+    compare_meshes, percentile, CompareOptions, DistanceStats, SignedDistanceField, SurfaceFeature,
+};
 use gnathos_mesh::nalgebra::{Point3, Vector3};
 
 #[test]
@@ -12,22 +14,35 @@ fn cube_offsets_have_right_sign_magnitude_and_feature() {
     let f = SignedDistanceField::new(&c);
     // (point, expected signed distance)
     let cases = [
-        (Point3::new(15.0, 1.0, 2.0), 5.0),          // outside a face
-        (Point3::new(3.0, 2.0, 1.0), -7.0),          // inside, nearest face x = +10
-        (Point3::new(0.0, 0.0, 0.0), -10.0),         // centre
-        (Point3::new(13.0, 14.0, 0.5), 5.0),         // outside an edge: √(3² + 4²)
-        (Point3::new(11.0, 12.0, 12.0), 3.0),        // outside a corner: √(1 + 4 + 4)
-        (Point3::new(-9.5, 0.0, 9.0), -0.5),         // inside, near an edge
+        (Point3::new(15.0, 1.0, 2.0), 5.0),   // outside a face
+        (Point3::new(3.0, 2.0, 1.0), -7.0),   // inside, nearest face x = +10
+        (Point3::new(0.0, 0.0, 0.0), -10.0),  // centre
+        (Point3::new(13.0, 14.0, 0.5), 5.0),  // outside an edge: √(3² + 4²)
+        (Point3::new(11.0, 12.0, 12.0), 3.0), // outside a corner: √(1 + 4 + 4)
+        (Point3::new(-9.5, 0.0, 9.0), -0.5),  // inside, near an edge
         (Point3::new(5.0, -5.0, 5.0), -5.0),  // inside, equidistant from three faces
-        (Point3::new(5.0, 5.0, 10.0), 0.0),          // on the surface
+        (Point3::new(5.0, 5.0, 10.0), 0.0),   // on the surface
     ];
     for (p, want) in cases {
         let q = f.query(&p).unwrap();
-        assert!((q.signed_distance - want).abs() < 1e-12, "{p}: {} vs {want}", q.signed_distance);
+        assert!(
+            (q.signed_distance - want).abs() < 1e-12,
+            "{p}: {} vs {want}",
+            q.signed_distance
+        );
     }
-    assert!(matches!(f.query(&Point3::new(11.0, 12.0, 12.0)).unwrap().feature, SurfaceFeature::Vertex(_)));
-    assert!(matches!(f.query(&Point3::new(13.0, 14.0, 0.5)).unwrap().feature, SurfaceFeature::Edge(_)));
-    assert!(matches!(f.query(&Point3::new(15.0, 1.0, 2.0)).unwrap().feature, SurfaceFeature::Face(_)));
+    assert!(matches!(
+        f.query(&Point3::new(11.0, 12.0, 12.0)).unwrap().feature,
+        SurfaceFeature::Vertex(_)
+    ));
+    assert!(matches!(
+        f.query(&Point3::new(13.0, 14.0, 0.5)).unwrap().feature,
+        SurfaceFeature::Edge(_)
+    ));
+    assert!(matches!(
+        f.query(&Point3::new(15.0, 1.0, 2.0)).unwrap().feature,
+        SurfaceFeature::Face(_)
+    ));
 }
 
 #[test]
@@ -42,7 +57,11 @@ fn icosphere_offsets_along_face_normals() {
         for off in [-0.5, -0.1, 0.2, 1.0, 3.0] {
             let p = centre + n * off;
             let q = f.query(&p).unwrap();
-            assert!((q.signed_distance - off).abs() < 1e-12, "face {face} offset {off}: {}", q.signed_distance);
+            assert!(
+                (q.signed_distance - off).abs() < 1e-12,
+                "face {face} offset {off}: {}",
+                q.signed_distance
+            );
         }
     }
     // Outside along a vertex direction: closest is that vertex, distance r − R.
@@ -72,7 +91,10 @@ fn stats_match_brute_force_on_small_meshes() {
         let t = gnathos_fit::Transform::translation(&Vector3::new(1.5, -0.7, 0.4));
         t.apply_to_mesh(&s).unwrap()
     };
-    let opts = CompareOptions { tolerance: 1.5, signed: true };
+    let opts = CompareOptions {
+        tolerance: 1.5,
+        signed: true,
+    };
     let cmp = compare_meshes(&a, &b, &opts);
     let brute_ab: Vec<f64> = a.positions().iter().map(|p| brute_signed(&b, p)).collect();
     let brute_ba: Vec<f64> = b.positions().iter().map(|p| brute_signed(&a, p)).collect();
@@ -112,7 +134,14 @@ fn stats_match_brute_force_on_small_meshes() {
     let awm = abs.iter().zip(&va).map(|(d, w)| d * w).sum::<f64>() / va.iter().sum::<f64>();
     assert!((st.area_weighted_mean - awm).abs() < 1e-9);
     // Unsigned mode gives the absolute values.
-    let un = compare_meshes(&a, &b, &CompareOptions { tolerance: 1.5, signed: false });
+    let un = compare_meshes(
+        &a,
+        &b,
+        &CompareOptions {
+            tolerance: 1.5,
+            signed: false,
+        },
+    );
     for (u, s) in un.a_to_b.values.iter().zip(&cmp.a_to_b.values) {
         assert!((u - s.abs()).abs() < 1e-12);
     }
@@ -146,7 +175,16 @@ fn json_has_the_agreed_keys() {
     let cmp = compare_meshes(&a, &b, &CompareOptions::default());
     let v = serde_json::to_value(&cmp).unwrap();
     for dir in ["a_to_b", "b_to_a"] {
-        for key in ["mean", "sd", "rms", "max", "p50", "p90", "p95", "within_tolerance"] {
+        for key in [
+            "mean",
+            "sd",
+            "rms",
+            "max",
+            "p50",
+            "p90",
+            "p95",
+            "within_tolerance",
+        ] {
             assert!(v[dir][key].is_number(), "{dir}.{key} missing in {v}");
         }
         assert!(v[dir].get("values").is_none());

@@ -5,6 +5,7 @@
 //! | [`transform`] | 4×4 transforms (rigid, similarity, affine, growth) with JSON, applied to points and meshes |
 //! | [`correspondence`] | pairing two [`gnathos_mesh::LandmarkSet`]s by id; FRE / TRE |
 //! | [`kabsch`], [`umeyama`], [`affine`] | closed-form landmark fits |
+//! | [`register`] | a landmark fit with FRE (fiducials) and TRE (the other landmarks) |
 //! | [`chin_axis`] | the paper's protocol: chin landmarks 1, 2, 3 in coincidence, then a rotation about the chin axis |
 //! | [`icp`] | trimmed point-to-plane ICP on surfaces |
 //! | [`scaling`] | uniform, growth (the paper's), similarity, affine and TPS scaling |
@@ -21,6 +22,7 @@ pub mod correspondence;
 pub mod error;
 pub mod icp;
 pub mod kabsch;
+pub mod register;
 pub mod scaling;
 pub mod tps;
 pub mod transform;
@@ -38,6 +40,7 @@ pub use correspondence::{correspondences, landmark_errors, Correspondence, Landm
 pub use error::{CorrespondenceError, FitError};
 pub use icp::{icp, IcpError, IcpOptions, IcpResult};
 pub use kabsch::kabsch;
+pub use register::{register_landmarks, LandmarkFit, LandmarkRegistration};
 pub use scaling::{
     growth_scaling, scale_mesh, uniform_scaling, GrowthFactors, GrowthOptions, GrowthReport,
     Scaled, ScalingError, ScalingMethod, ScalingTarget, ThirdDirection, Warp,

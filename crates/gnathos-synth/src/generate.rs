@@ -10,8 +10,9 @@ use crate::params::{GenerateOptions, MandibleParams};
 use crate::remesh::{remesh, HalfEdgeMesh};
 use crate::shape::Shape;
 
-/// Grid spacing of marching tetrahedra before remeshing, mm.
-const GRID_SPACING: f64 = 1.2;
+/// Bounds of the marching-tetrahedra grid spacing, mm (the coronoid is ~4 mm thick).
+const MIN_GRID_SPACING: f64 = 0.5;
+const MAX_GRID_SPACING: f64 = 1.5;
 
 /// One synthetic mandible: mesh, true landmarks and the parameters that made it.
 #[derive(Debug, Clone)]
@@ -29,7 +30,8 @@ pub struct Specimen {
 
 /// Generates one specimen.
 ///
-/// Steps: the implicit model ([`crate::shape`] docs) is sampled on a 1.2 mm grid and meshed
+/// Steps: the implicit model (see the crate docs) is sampled on a grid of spacing
+/// 1.2 × the expected edge length (0.5–1.5 mm) and meshed
 /// by marching tetrahedra (a closed manifold by construction); the edge length that gives
 /// `opts.target_vertices` on the measured area is computed, the mesh is remeshed
 /// isotropically onto the implicit surface (twice re-targeted on the measured count), the
@@ -40,10 +42,15 @@ pub fn generate(params: &MandibleParams, opts: &GenerateOptions) -> Result<Speci
     opts.validate()?;
     let shape = Shape::new(params);
     let (lo, hi) = shape.bounds;
+    // Grid spacing from the expected edge length: both faces of the profile plus rims
+    // (about 2.3 × the profile's area), equilateral triangles, F = 2V.
+    let area_estimate = 2.3 * shape.profile_area();
+    let edge_estimate = (4.0 * area_estimate / (3f64.sqrt() * 2.0 * opts.target_vertices as f64)).sqrt();
+    let spacing = (1.2 * edge_estimate).clamp(MIN_GRID_SPACING, MAX_GRID_SPACING);
     let grid = Grid::sample(
         lo,
         hi,
-        GRID_SPACING,
+        spacing,
         |x, y| shape.plan_map_fast(x, y),
         |p, &(s, w)| shape.field_with_plan(p, s, w),
     );

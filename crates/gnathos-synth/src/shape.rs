@@ -690,6 +690,18 @@ impl Shape {
         self.profile.signed_distance([s, z]).0
     }
 
+    /// Area enclosed by the profile outline (shoelace formula), mm².
+    pub fn profile_area(&self) -> f64 {
+        let p = &self.profile.pts;
+        let n = p.len();
+        let mut a = 0.0;
+        for i in 0..n {
+            let (u, v) = (p[i], p[(i + 1) % n]);
+            a += u[0] * v[1] - v[0] * u[1];
+        }
+        0.5 * a.abs()
+    }
+
     /// The smoothed profile outline, counter-clockwise in (s, z).
     pub fn profile_points(&self) -> &[[f64; 2]] {
         &self.profile.pts

@@ -2,6 +2,12 @@
 //! prebuilt, 20k → 20k and 1M → 1M vertices, unsigned and signed; BVH build for reference.
 //! A is a UV sphere, B a differently tessellated (pole-tilted, bumpy) blob, both ~50 mm.
 //! Run: `cargo bench -p gnathos-fit --bench compare`.
+//!
+//! Measured 2026-12-14 on the shared 2-core machine under load average ≈ 10 (wall times were
+//! inflated 3–4×, so single-thread CPU time is the figure to trust): 20k → 20k (44.5k faces)
+//! 20.5 ms CPU unsigned, 22.5 ms signed, BVH build 23 ms; 1M → 1M (2.28M faces) 3.0 s CPU
+//! unsigned and signed, build 1.8 s. Peers (`../shared/bench/PEERS.md`, wall, 2 cores):
+//! Open3D 25.7 ms / 1.32 s, libigl AABB 29.1 ms (+39.7 ms build) / 2.45 s (+2.93 s build).
 
 use gnathos_fit::compare::{unsigned_distances, SignedDistanceField};
 use gnathos_mesh::nalgebra::{Point3, Rotation3, Vector3};

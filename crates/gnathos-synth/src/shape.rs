@@ -440,32 +440,35 @@ impl Shape {
                 Vector3::new(-sign * sphi, cphi, 0.0),
                 Vector3::new(0.0, 0.0, 1.0),
             ];
-            let head_at = |flare: f64| {
+            // Place the head so that its lateral pole lands at half the bicondylar breadth:
+            // first shift it along the sheet normal (heads project medially, w in
+            // [-9, 3] mm), then, if that is not enough, flare the ramus (bisections; the
+            // pole's x grows with both).
+            let head_at = |flare: f64, w: f64| {
                 let (pts, _) = plan_side(xg, yc, flare, head_center[0] + 1.0);
                 let (c, nrm) = plan_side_at(&pts, head_center[0]);
-                let w = -1.0;
-                (
-                    Point3::new(
-                        sign * (c[0] + w * nrm[0]),
-                        c[1] + w * nrm[1],
-                        head_center[1],
-                    ),
-                    pts,
-                )
+                Point3::new(sign * (c[0] + w * nrm[0]), c[1] + w * nrm[1], head_center[1])
             };
-            let (mut lo, mut hi) = (-80.0f64, 200.0f64);
-            for _ in 0..40 {
-                let mid = 0.5 * (lo + hi);
-                let (c, _) = head_at(mid);
-                let pole_x = c.x.abs() + radii[0] * cphi;
-                if pole_x < half_bicondylar {
-                    lo = mid;
-                } else {
-                    hi = mid;
+            let pole_x = |c: Point3<f64>| c.x.abs() + radii[0] * cphi;
+            let bisect = |mut lo: f64, mut hi: f64, f: &dyn Fn(f64) -> f64| {
+                for _ in 0..50 {
+                    let mid = 0.5 * (lo + hi);
+                    if f(mid) < half_bicondylar {
+                        lo = mid;
+                    } else {
+                        hi = mid;
+                    }
                 }
+                0.5 * (lo + hi)
+            };
+            let (w_lo, w_hi) = (-9.0, 3.0);
+            let mut flare = 0.0;
+            let mut w = bisect(w_lo, w_hi, &|w| pole_x(head_at(0.0, w)));
+            if (pole_x(head_at(0.0, w)) - half_bicondylar).abs() > 1e-6 {
+                w = if pole_x(head_at(0.0, w_lo)) > half_bicondylar { w_lo } else { w_hi };
+                flare = bisect(-80.0, 200.0, &|f| pole_x(head_at(f, w)));
             }
-            let flare = 0.5 * (lo + hi);
-            let (center, _) = head_at(flare);
+            let center = head_at(flare, w);
             let s_end = condylion[0] + 30.0;
             let (pts, s_one) = plan_side(xg, yc, flare, s_end);
             side_pts[k] = pts;
@@ -938,4 +941,25 @@ fn profile_half(p: &MandibleParams, side: &Side, hs: f64) -> Vec<[f64; 2]> {
     v.push([0.1 * sg, alveolar(0.1 * sg)]);
     v.push([0.0, hs]);
     v
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lateral_condylar_pole_matches_bicondylar_breadth() {
+        let p = MandibleParams::default();
+        let shape = Shape::new(&p);
+        for (k, hd) in shape.heads.iter().enumerate() {
+            let pole = hd.center + hd.axes[0] * hd.radii[0];
+            assert!(
+                (pole.x.abs() - 0.5 * p.bicondylar_breadth).abs() < 0.05,
+                "side {k}: pole x {} flare {} center {:?}",
+                pole.x,
+                shape.sides[k].flare,
+                hd.center
+            );
+        }
+    }
 }

@@ -58,8 +58,16 @@ fn interval(p: [f64; 3], d: [f64; 3]) -> Option<(f64, f64)> {
     };
     let t1 = p[i] + (p[j] - p[i]) * d[i] / (d[i] - d[j]);
     let t2 = p[i] + (p[k] - p[i]) * d[i] / (d[i] - d[k]);
-    let (t1, t2) = if d[i] - d[j] == 0.0 { (p[j], t2) } else { (t1, t2) };
-    let (t1, t2) = if d[i] - d[k] == 0.0 { (t1, p[k]) } else { (t1, t2) };
+    let (t1, t2) = if d[i] - d[j] == 0.0 {
+        (p[j], t2)
+    } else {
+        (t1, t2)
+    };
+    let (t1, t2) = if d[i] - d[k] == 0.0 {
+        (t1, p[k])
+    } else {
+        (t1, t2)
+    };
     Some((t1.min(t2), t1.max(t2)))
 }
 
@@ -80,7 +88,9 @@ fn coplanar_overlap(n: V3, a: &[V3; 3], b: &[V3; 3]) -> bool {
     let p = |v: V3| [v[i0], v[i1]];
     let pa = a.map(p);
     let pb = b.map(p);
-    let orient = |o: [f64; 2], u: [f64; 2], v: [f64; 2]| (u[0] - o[0]) * (v[1] - o[1]) - (u[1] - o[1]) * (v[0] - o[0]);
+    let orient = |o: [f64; 2], u: [f64; 2], v: [f64; 2]| {
+        (u[0] - o[0]) * (v[1] - o[1]) - (u[1] - o[1]) * (v[0] - o[0])
+    };
     let seg = |p1: [f64; 2], p2: [f64; 2], q1: [f64; 2], q2: [f64; 2]| {
         let d1 = orient(q1, q2, p1);
         let d2 = orient(q1, q2, p2);
@@ -144,11 +154,15 @@ pub fn self_intersections(mesh: &TriMesh) -> Vec<(u32, u32)> {
         return Vec::new();
     }
     let tri = |f: usize| -> [V3; 3] { mesh.triangle(f).map(|p| [p.x, p.y, p.z]) };
-    let cell = mesh.edge_length_stats().map_or(1.0, |s| 2.0 * s.mean).max(1e-9);
+    let cell = mesh
+        .edge_length_stats()
+        .map_or(1.0, |s| 2.0 * s.mean)
+        .max(1e-9);
     let Some(bb) = mesh.bounding_box() else {
         return Vec::new();
     };
-    let dims = [0, 1, 2].map(|k| (((bb.max[k] - bb.min[k]) / cell).floor() as u64 + 1).min(1 << 20));
+    let dims =
+        [0, 1, 2].map(|k| (((bb.max[k] - bb.min[k]) / cell).floor() as u64 + 1).min(1 << 20));
     let mut entries: Vec<(u64, u32)> = Vec::with_capacity(faces.len() * 4);
     for f in 0..faces.len() {
         let t = tri(f);

@@ -73,7 +73,7 @@ fn cos_kernel(r: f64) -> f64 {
 
 /// Natural logarithm of a positive finite number (NaN otherwise), deterministic.
 pub fn ln(x: f64) -> f64 {
-    if !(x > 0.0) || !x.is_finite() {
+    if x.is_nan() || x <= 0.0 || !x.is_finite() {
         return f64::NAN;
     }
     // x = m * 2^e with m in [1, 2), handled through the bit pattern (subnormals scaled first).

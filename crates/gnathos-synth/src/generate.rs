@@ -45,7 +45,8 @@ pub fn generate(params: &MandibleParams, opts: &GenerateOptions) -> Result<Speci
     // Grid spacing from the expected edge length: both faces of the profile plus rims
     // (about 2.3 × the profile's area), equilateral triangles, F = 2V.
     let area_estimate = 2.3 * shape.profile_area();
-    let edge_estimate = (4.0 * area_estimate / (3f64.sqrt() * 2.0 * opts.target_vertices as f64)).sqrt();
+    let edge_estimate =
+        (4.0 * area_estimate / (3f64.sqrt() * 2.0 * opts.target_vertices as f64)).sqrt();
     let spacing = (1.2 * edge_estimate).clamp(MIN_GRID_SPACING, MAX_GRID_SPACING);
     let grid = Grid::sample(
         lo,

@@ -162,7 +162,7 @@ fn argbest(
     let mut best: Option<([f64; 2], f64)> = None;
     for q in pts.iter().filter(|q| keep(q)) {
         let sc = score(q);
-        if best.map_or(true, |(_, b)| sc > b) {
+        if best.is_none_or(|(_, b)| sc > b) {
             best = Some((*q, sc));
         }
     }

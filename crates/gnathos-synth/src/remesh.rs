@@ -61,7 +61,7 @@ impl HalfEdgeMesh {
                 m.twin[3 * f + k] = *map.get(&(to, from))?;
             }
         }
-        if m.v_he.iter().any(|&h| h == NONE) {
+        if m.v_he.contains(&NONE) {
             return None;
         }
         Some(m)

@@ -447,7 +447,11 @@ impl Shape {
             let head_at = |flare: f64, w: f64| {
                 let (pts, _) = plan_side(xg, yc, flare, head_center[0] + 1.0);
                 let (c, nrm) = plan_side_at(&pts, head_center[0]);
-                Point3::new(sign * (c[0] + w * nrm[0]), c[1] + w * nrm[1], head_center[1])
+                Point3::new(
+                    sign * (c[0] + w * nrm[0]),
+                    c[1] + w * nrm[1],
+                    head_center[1],
+                )
             };
             let pole_x = |c: Point3<f64>| c.x.abs() + radii[0] * cphi;
             let bisect = |mut lo: f64, mut hi: f64, f: &dyn Fn(f64) -> f64| {
@@ -465,7 +469,11 @@ impl Shape {
             let mut flare = 0.0;
             let mut w = bisect(w_lo, w_hi, &|w| pole_x(head_at(0.0, w)));
             if (pole_x(head_at(0.0, w)) - half_bicondylar).abs() > 1e-6 {
-                w = if pole_x(head_at(0.0, w_lo)) > half_bicondylar { w_lo } else { w_hi };
+                w = if pole_x(head_at(0.0, w_lo)) > half_bicondylar {
+                    w_lo
+                } else {
+                    w_hi
+                };
                 flare = bisect(-80.0, 200.0, &|f| pole_x(head_at(f, w)));
             }
             let center = head_at(flare, w);
@@ -849,7 +857,6 @@ impl Shape {
         }
         q
     }
-
 }
 
 fn unreachable_side() -> Side {

@@ -1,7 +1,9 @@
 //! Ground-truth landmarks: all 31 placed, exactly on the surface, on the correct side,
 //! documented in docs/landmarks.md.
 
-use gnathos_synth::{generate, paper31_definitions, GenerateOptions, MandibleParams, PAPER31_PAIRS};
+use gnathos_synth::{
+    generate, paper31_definitions, GenerateOptions, MandibleParams, PAPER31_PAIRS,
+};
 
 fn specimen() -> gnathos_synth::Specimen {
     let opts = GenerateOptions {
@@ -52,11 +54,17 @@ fn anatomy_is_where_it_should_be() {
     for side in ["L", "R"] {
         let id = |n: u32| format!("{n}{side}");
         // Condylion and coronion high, gonion low and posterior, condyles posterior to gonion.
-        assert!(p(&id(8)).z > p(&id(10)).z + 5.0, "condylion above the notch");
+        assert!(
+            p(&id(8)).z > p(&id(10)).z + 5.0,
+            "condylion above the notch"
+        );
         assert!(p(&id(9)).z > p(&id(10)).z + 5.0, "coronion above the notch");
         assert!(p(&id(7)).z < 10.0, "gonion near the lower border");
         assert!(p(&id(8)).y < p(&id(9)).y, "condyle behind the coronoid");
-        assert!(p(&id(7)).y < p(&id(4)).y, "gonion behind the mental foramen");
+        assert!(
+            p(&id(7)).y < p(&id(4)).y,
+            "gonion behind the mental foramen"
+        );
         // The lateral pole is lateral of condylion; the lingula medial to the ramus' outer face.
         assert!(p(&id(16)).x.abs() > p(&id(8)).x.abs());
         assert!(p(&id(15)).x.abs() < p(&id(16)).x.abs());
@@ -73,11 +81,21 @@ fn anatomy_is_where_it_should_be() {
 fn pairs_and_docs_are_consistent() {
     assert_eq!(PAPER31_PAIRS.len(), 11);
     assert_eq!(PAPER31_PAIRS[10], (1, 7));
-    let doc = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/landmarks.md"))
-        .expect("docs/landmarks.md exists");
+    let doc = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../docs/landmarks.md"
+    ))
+    .expect("docs/landmarks.md exists");
     for d in paper31_definitions() {
         let base = d.id.trim_end_matches(['L', 'R']);
-        assert!(doc.contains(&format!("| {base} |")), "docs/landmarks.md lacks a row for {base}");
-        assert!(doc.contains(d.name), "docs/landmarks.md lacks the name {}", d.name);
+        assert!(
+            doc.contains(&format!("| {base} |")),
+            "docs/landmarks.md lacks a row for {base}"
+        );
+        assert!(
+            doc.contains(d.name),
+            "docs/landmarks.md lacks the name {}",
+            d.name
+        );
     }
 }

@@ -20,21 +20,39 @@ fn default_specimen_is_a_clean_closed_manifold() {
         elapsed
     );
     let topo = mesh.topology();
-    assert!(topo.is_closed_manifold(), "closed, manifold, consistently wound");
+    assert!(
+        topo.is_closed_manifold(),
+        "closed, manifold, consistently wound"
+    );
     assert_eq!(topo.components().len(), 1, "one component");
-    assert_eq!(topo.components()[0].genus(), Some(0), "genus 0 (Euler characteristic 2)");
-    assert!(mesh.signed_volume() > 0.0, "outward winding gives positive volume");
+    assert_eq!(
+        topo.components()[0].genus(),
+        Some(0),
+        "genus 0 (Euler characteristic 2)"
+    );
+    assert!(
+        mesh.signed_volume() > 0.0,
+        "outward winding gives positive volume"
+    );
     // Vertex count within 10 % of the target.
     let v = mesh.vertex_count() as f64;
     let target = opts.target_vertices as f64;
-    assert!((v - target).abs() <= 0.1 * target, "{v} vertices for a target of {target}");
+    assert!(
+        (v - target).abs() <= 0.1 * target,
+        "{v} vertices for a target of {target}"
+    );
     // Triangle quality: no angle below 10 degrees.
     let min_angle = min_angle_deg(mesh);
     eprintln!("minimum triangle angle {min_angle:.2}°");
     assert!(min_angle > 10.0, "min angle {min_angle}°");
     // No two non-adjacent faces intersect.
     let hits = self_intersections(mesh);
-    assert!(hits.is_empty(), "{} self-intersecting face pairs, first {:?}", hits.len(), hits.first());
+    assert!(
+        hits.is_empty(),
+        "{} self-intersecting face pairs, first {:?}",
+        hits.len(),
+        hits.first()
+    );
     // Plausible adult size: about 120 mm wide, 100 mm deep, 60-70 mm high.
     let bb = mesh.bounding_box().expect("non-empty");
     let ext = bb.extent();

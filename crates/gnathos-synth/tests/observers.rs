@@ -1,7 +1,10 @@
 //! Simulated observers: counts, snapping, bias fixed across sessions, error size per
 //! definition quality.
 
-use gnathos_synth::{generate, paper31_definitions, simulate_observers, DefinitionQuality, GenerateOptions, MandibleParams, ObserverSpec};
+use gnathos_synth::{
+    generate, paper31_definitions, simulate_observers, DefinitionQuality, GenerateOptions,
+    MandibleParams, ObserverSpec,
+};
 
 #[test]
 fn observers_err_as_specified() {
@@ -28,9 +31,18 @@ fn observers_err_as_specified() {
     let mut count = [0usize; 3];
     for o in &obs {
         assert_eq!(o.landmarks.len(), 31);
-        for ((l, t), d) in o.landmarks.landmarks.iter().zip(&sp.truth.landmarks).zip(defs) {
+        for ((l, t), d) in o
+            .landmarks
+            .landmarks
+            .iter()
+            .zip(&sp.truth.landmarks)
+            .zip(defs)
+        {
             let p = l.position.expect("marked");
-            assert!(bvh.closest_point(&p).expect("mesh").distance < 1e-9, "snapped");
+            assert!(
+                bvh.closest_point(&p).expect("mesh").distance < 1e-9,
+                "snapped"
+            );
             let e = (p - t.position.expect("truth")).norm_squared();
             let k = match d.quality {
                 DefinitionQuality::Good => 0,
@@ -43,9 +55,14 @@ fn observers_err_as_specified() {
     }
     for k in 0..3 {
         let rms = (sum[k] / count[k] as f64).sqrt();
-        let expected = spec.session_sd[k] * 2f64.sqrt() * (1.0 + spec.bias_fraction * spec.bias_fraction).sqrt();
+        let expected = spec.session_sd[k]
+            * 2f64.sqrt()
+            * (1.0 + spec.bias_fraction * spec.bias_fraction).sqrt();
         eprintln!("quality {k}: RMS error {rms:.3} mm, expected about {expected:.3} mm");
-        assert!((rms / expected - 1.0).abs() < 0.35, "quality {k}: {rms} vs {expected}");
+        assert!(
+            (rms / expected - 1.0).abs() < 0.35,
+            "quality {k}: {rms} vs {expected}"
+        );
     }
     // Bias is fixed per observer: the session mean of observer 1 differs from observer 2's
     // by more than the session noise alone would allow, and the same observer's sessions
@@ -53,7 +70,10 @@ fn observers_err_as_specified() {
     let mean = |o: usize, id: usize| {
         let mut m = nalgebra::Vector3::zeros();
         for s in 0..40 {
-            m += obs[o * 40 + s].landmarks.landmarks[id].position.expect("marked").coords;
+            m += obs[o * 40 + s].landmarks.landmarks[id]
+                .position
+                .expect("marked")
+                .coords;
         }
         m / 40.0
     };

@@ -25,7 +25,11 @@ fn ten_percent_more_ramus_height_gives_ten_percent_longer_condylion_gonion() {
             (co - go).norm()
         };
         let ratio = d(&b) / d(&a);
-        eprintln!("side {side}: Co-Go {:.2} -> {:.2} mm, ratio {ratio:.4}", d(&a), d(&b));
+        eprintln!(
+            "side {side}: Co-Go {:.2} -> {:.2} mm, ratio {ratio:.4}",
+            d(&a),
+            d(&b)
+        );
         assert!((ratio - 1.10).abs() < 0.03, "ratio {ratio}");
     }
 }
@@ -46,13 +50,22 @@ fn size_factor_scales_every_distance_exactly() {
     let mut worst = 0.0f64;
     for i in 0..la.len() {
         for j in i + 1..la.len() {
-            let (pa, qa) = (la[i].position.expect("placed"), la[j].position.expect("placed"));
-            let (pb, qb) = (lb[i].position.expect("placed"), lb[j].position.expect("placed"));
+            let (pa, qa) = (
+                la[i].position.expect("placed"),
+                la[j].position.expect("placed"),
+            );
+            let (pb, qb) = (
+                lb[i].position.expect("placed"),
+                lb[j].position.expect("placed"),
+            );
             let rel = ((pb - qb).norm() / (pa - qa).norm() - s).abs() / s;
             worst = worst.max(rel);
         }
     }
     assert!(worst < 1e-9, "worst relative error {worst}");
     let area_ratio = b.mesh.surface_area() / a.mesh.surface_area();
-    assert!((area_ratio / (s * s) - 1.0).abs() < 1e-9, "area ratio {area_ratio}");
+    assert!(
+        (area_ratio / (s * s) - 1.0).abs() < 1e-9,
+        "area ratio {area_ratio}"
+    );
 }

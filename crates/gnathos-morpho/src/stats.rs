@@ -103,6 +103,11 @@ pub fn incomplete_beta(a: f64, b: f64, x: f64) -> f64 {
 
 /// Student-t cumulative distribution with `df` degrees of freedom.
 pub fn t_cdf(t: f64, df: f64) -> f64 {
+    if t * t < df {
+        // Near the centre: P(|T| < t) = I_{t²/(df+t²)}(1/2, df/2), accurate for small t.
+        let central = incomplete_beta(0.5, df / 2.0, t * t / (df + t * t));
+        return 0.5 + 0.5 * central.copysign(t);
+    }
     let x = df / (df + t * t);
     let tail = 0.5 * incomplete_beta(df / 2.0, 0.5, x);
     if t >= 0.0 {

@@ -10,6 +10,7 @@ use std::path::PathBuf;
 
 use gnathos_mesh::nalgebra::Point3;
 use gnathos_report::colormap::{auto_range, colors_for, ColorBar, ColorMap};
+use gnathos_report::plot;
 use gnathos_report::raster::{render, Marker, MeshLayer, RenderOptions, View};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -72,6 +73,59 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     std::fs::write(dir.join("colorbar_sequential.svg"), bar.to_svg()?)?;
     let bar = ColorBar::new(ColorMap::Diverging, srange, "Signed distance");
     std::fs::write(dir.join("colorbar_diverging.png"), bar.to_png()?)?;
+    // Plots with made-up but plausible numbers (a deterministic wiggle, not a study result).
+    let pairs: Vec<String> = (2..=16).map(|j| format!("1-{j}")).collect();
+    let wig = |k: usize, s: f64| 1.0 + 0.12 * ((k as f64 * 1.7 + s).sin());
+    let gr = |obs: &str, s: f64| plot::GrSeries {
+        observer: obs.into(),
+        pairs: pairs.clone(),
+        left: (0..pairs.len()).map(|k| wig(k, s)).collect(),
+        right: (0..pairs.len()).map(|k| wig(k, s + 0.6) + 0.03).collect(),
+    };
+    let p = plot::GlobalRatioPlot::new(vec![gr("A", 0.0), gr("B", 1.3)]);
+    std::fs::write(dir.join("global_ratios.png"), p.to_png()?)?;
+    std::fs::write(dir.join("global_ratios.svg"), p.to_svg()?)?;
+    let lr = |label: &str, s: f64| plot::LrSeries {
+        label: label.into(),
+        pairs: pairs.clone(),
+        values: (0..pairs.len())
+            .map(|k| 1.0 + 0.02 * (k as f64 + s).cos())
+            .collect(),
+    };
+    let p = plot::LrAveragePlot::new(vec![
+        lr("A, session 1", 0.0),
+        lr("A, session 2", 0.4),
+        lr("B, session 1", 1.5),
+        lr("B, session 2", 2.2),
+    ]);
+    std::fs::write(dir.join("lr_averages.png"), p.to_png()?)?;
+    std::fs::write(dir.join("lr_averages.svg"), p.to_svg()?)?;
+    let d: Vec<f64> = (0..5000)
+        .map(|i| {
+            let u = (i as f64 * 0.618_034).fract();
+            -1.6 * (1.0 - u).ln()
+        })
+        .collect();
+    let p = plot::DistanceHistogram::new(d);
+    std::fs::write(dir.join("histogram.png"), p.to_png()?)?;
+    std::fs::write(dir.join("histogram.svg"), p.to_svg()?)?;
+    let ids = [
+        "1", "2", "3", "4L", "4R", "5L", "5R", "6L", "6R", "7L", "7R", "8L", "8R",
+    ];
+    let p = plot::PrecisionPlot {
+        threshold_mm: Some(1.0),
+        ..plot::PrecisionPlot::new(
+            ids.iter()
+                .enumerate()
+                .map(|(k, id)| plot::LandmarkPrecision {
+                    landmark: id.to_string(),
+                    radial_sd_mm: 0.3 + 0.9 * ((k as f64 * 2.3).sin().abs()),
+                })
+                .collect(),
+        )
+    };
+    std::fs::write(dir.join("precision.png"), p.to_png()?)?;
+    std::fs::write(dir.join("precision.svg"), p.to_svg()?)?;
     println!("wrote {}", dir.display());
     Ok(())
 }

@@ -216,30 +216,62 @@ fn read_ascii(bytes: &[u8], source: &Path) -> Result<(Corners, ReadInfo, Locatio
     Ok((corners, info, end))
 }
 
-/// A fast hasher for bit-pattern keys (FxHash's multiply-rotate).
+/// A fast hasher for bit-pattern keys: FxHash's multiply-rotate per 8-byte word and a
+/// murmur3 `fmix64` finish, so that the zero low mantissa bits of f32-valued coordinates
+/// still spread over the table.
 #[derive(Default)]
 struct FxHasher(u64);
 
-impl Hasher for FxHasher {
-    fn finish(&self) -> u64 {
-        self.0
-    }
-    fn write(&mut self, bytes: &[u8]) {
-        for &b in bytes {
-            self.write_u64(b as u64);
-        }
-    }
-    fn write_u64(&mut self, i: u64) {
+impl FxHasher {
+    #[inline]
+    fn add(&mut self, i: u64) {
         self.0 = (self.0.rotate_left(5) ^ i).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
     }
 }
 
+impl Hasher for FxHasher {
+    #[inline]
+    fn finish(&self) -> u64 {
+        let mut h = self.0;
+        h ^= h >> 33;
+        h = h.wrapping_mul(0xff51_afd7_ed55_8ccd);
+        h ^= h >> 33;
+        h = h.wrapping_mul(0xc4ce_b9fe_1a85_ec53);
+        h ^ (h >> 33)
+    }
+    #[inline]
+    fn write(&mut self, bytes: &[u8]) {
+        let mut chunks = bytes.chunks_exact(8);
+        for c in &mut chunks {
+            self.add(u64::from_le_bytes([
+                c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7],
+            ]));
+        }
+        let rest = chunks.remainder();
+        if !rest.is_empty() {
+            let mut w = [0u8; 8];
+            w[..rest.len()].copy_from_slice(rest);
+            self.add(u64::from_le_bytes(w));
+        }
+    }
+    #[inline]
+    fn write_u64(&mut self, i: u64) {
+        self.add(i);
+    }
+    #[inline]
+    fn write_usize(&mut self, i: usize) {
+        self.add(i as u64);
+    }
+}
+
 /// Welds exactly equal corners (−0.0 = +0.0), first occurrence first; corners are taken
-/// three at a time as triangles. Same result as `TriMesh::weld_vertices(0.0)` on the
+/// three at a time as triangles and must be f32 values (as STL stores them). Same result as `TriMesh::weld_vertices(0.0)` on the
 /// unwelded mesh.
 pub(crate) fn weld_exact(corners: &[Point3<f64>]) -> (Vec<Point3<f64>>, Vec<[u32; 3]>) {
-    let key = |x: f64| if x == 0.0 { 0u64 } else { x.to_bits() };
-    let mut map: HashMap<[u64; 3], u32, BuildHasherDefault<FxHasher>> =
+    // Every STL coordinate came from an f32, so the f32 bit pattern is an exact key and
+    // makes the table half the size of one keyed on f64 bits (fewer cache misses).
+    let key = |x: f64| if x == 0.0 { 0u32 } else { (x as f32).to_bits() };
+    let mut map: HashMap<[u32; 3], u32, BuildHasherDefault<FxHasher>> =
         HashMap::with_capacity_and_hasher(corners.len() / 5 + 16, Default::default());
     let mut positions = Vec::with_capacity(corners.len() / 5 + 16);
     let mut faces = Vec::with_capacity(corners.len() / 3);

@@ -3,12 +3,13 @@
 //! Lengths in millimetres, angles in degrees, before the global [`MandibleParams::size`]
 //! factor (which scales the finished mesh and landmarks exactly).
 //!
-//! Adult ranges are the usual textbook values for dry adult mandibles (measurement
-//! definitions after Martin & Saller 1957; orders of magnitude as summarised e.g. in
-//! Bass, *Human Osteology*, and in sex-estimation studies such as Franklin et al. 2006,
-//! "Sexual dimorphism and discriminant function sexing in indigenous South African crania"
-//! family of mandible papers, and Humphrey, Dean & Stringer 1999 for growth). They are
-//! given as approximate plausible ranges, not as a population norm.
+//! Adult ranges are the usual textbook orders of magnitude for dry adult mandibles
+//! (measurement definitions after Martin & Saller 1957, *Lehrbuch der Anthropologie*;
+//! typical adult values as tabulated in osteology references such as Bass, *Human
+//! Osteology: A Laboratory and Field Manual*, and in mandibular sex-estimation studies,
+//! e.g. Franklin et al. 2008, *Forensic Sci. Int.*, on bigonial/bicondylar breadth and
+//! ramus height). The ranges below were written from that literature from memory and are
+//! meant as plausible adult ranges, not as a verified population norm.
 
 use serde::{Deserialize, Serialize};
 

@@ -327,7 +327,7 @@ pub(crate) struct Shape {
     pub bounds: ([f64; 3], [f64; 3]),
 }
 
-const ARCH_A: f64 = 0.75;
+const ARCH_A: f64 = 0.5;
 /// Smooth-union width between the sheet and the condylar heads, mm.
 const HEAD_BLEND: f64 = 5.0;
 /// Medial rotation of the condylar long axes (medial poles posterior), degrees.

@@ -96,3 +96,50 @@ fn out_of_range_parameters_are_errors_not_panics() {
     };
     assert!(generate(&MandibleParams::default(), &o).is_err());
 }
+
+#[test]
+fn sampled_class_members_and_extremes_are_clean() {
+    let class = gnathos_synth::ClassSpec::adult_male_16_24();
+    let mut all = class.sample(2, 2024);
+    // Extremes of the adult ranges.
+    all.push(MandibleParams {
+        gonial_angle_deg: 112.0,
+        ramus_height: 70.0,
+        bigonial_breadth: 90.0,
+        bicondylar_breadth: 110.0,
+        chin_prominence: 5.0,
+        asymmetry: 0.05,
+        ..MandibleParams::default()
+    });
+    all.push(MandibleParams {
+        gonial_angle_deg: 132.0,
+        ramus_height: 52.0,
+        ramus_breadth: 27.0,
+        bigonial_breadth: 106.0,
+        bicondylar_breadth: 130.0,
+        coronoid_rise: 4.0,
+        notch_depth: 17.0,
+        perturbation_amplitude: 1.0,
+        ..MandibleParams::default()
+    });
+    let opts = GenerateOptions {
+        target_vertices: 4000,
+        ..GenerateOptions::default()
+    };
+    for (i, p) in all.iter().enumerate() {
+        let sp = generate(p, &opts).expect("class members generate");
+        let topo = sp.mesh.topology();
+        assert!(topo.is_closed_manifold(), "specimen {i}");
+        assert_eq!(topo.components().len(), 1, "specimen {i}");
+        assert_eq!(topo.components()[0].genus(), Some(0), "specimen {i}");
+        assert!(sp.mesh.signed_volume() > 0.0, "specimen {i}");
+        let hits = self_intersections(&sp.mesh);
+        assert!(
+            hits.is_empty(),
+            "specimen {i}: {} intersecting pairs",
+            hits.len()
+        );
+        let a = min_angle_deg(&sp.mesh);
+        assert!(a > 10.0, "specimen {i}: min angle {a}");
+    }
+}

@@ -31,7 +31,7 @@ pub struct Specimen {
 /// Generates one specimen.
 ///
 /// Steps: the implicit model (see the crate docs) is sampled on a grid of spacing
-/// 1.2 × the expected edge length (0.5–1.5 mm) and meshed
+/// 1.5 × the expected edge length (0.5–1.5 mm) and meshed
 /// by marching tetrahedra (a closed manifold by construction); the edge length that gives
 /// `opts.target_vertices` on the measured area is computed, the mesh is remeshed
 /// isotropically onto the implicit surface (twice re-targeted on the measured count), the
@@ -47,7 +47,7 @@ pub fn generate(params: &MandibleParams, opts: &GenerateOptions) -> Result<Speci
     let area_estimate = 2.3 * shape.profile_area();
     let edge_estimate =
         (4.0 * area_estimate / (3f64.sqrt() * 2.0 * opts.target_vertices as f64)).sqrt();
-    let spacing = (1.2 * edge_estimate).clamp(MIN_GRID_SPACING, MAX_GRID_SPACING);
+    let spacing = (1.5 * edge_estimate).clamp(MIN_GRID_SPACING, MAX_GRID_SPACING);
     let grid = Grid::sample(
         lo,
         hi,

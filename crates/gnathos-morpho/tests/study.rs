@@ -1,0 +1,259 @@
+//! The whole study on three similar specimens (flat grids scaled 1, 1.1, 0.9) marked by two
+//! observers × two sessions in six landmark formats, one file in LPS and one in cm.
+//! Observer noise is perpendicular to the surface only, so snapping removes it: every
+//! global ratio must be exactly 1 (to 1e-9) and the asymmetry 0, while the precision analysis
+//! still sees the noise and picks (1, 7) as the reference pair.
+
+mod common;
+
+use std::path::Path;
+
+use gnathos_io::landmarks::{write_landmarks, LandmarkFormat, NamedLandmarkSet};
+use gnathos_mesh::nalgebra::Point3;
+use gnathos_mesh::{Frame, LandmarkSet, TriMesh, Units};
+use gnathos_morpho::measure::DistanceMethod;
+use gnathos_morpho::study::{load_study, run_study, Manifest, StudyError, StudyOptions, CONSENSUS};
+
+const SCALES: [f64; 3] = [1.0, 1.1, 0.9];
+
+/// Surface-normal noise: small for 1 and 7L/7R, larger elsewhere, varying by marking.
+fn marking(scale: f64, k: usize) -> LandmarkSet {
+    let mut s = common::paper31_set(scale);
+    for (i, l) in s.landmarks.iter_mut().enumerate() {
+        let amp = match l.id.as_str() {
+            "1" | "7L" | "7R" => 0.02,
+            _ => 0.2 + 0.01 * i as f64,
+        };
+        let sign = if (k + i) % 2 == 0 { 1.0 } else { -1.0 };
+        l.position = l
+            .position
+            .map(|p| p + gnathos_mesh::nalgebra::Vector3::z() * amp * sign);
+    }
+    s
+}
+
+fn to_frame_units(s: &LandmarkSet, frame: Frame, units: Units) -> LandmarkSet {
+    let mut out = LandmarkSet::new();
+    out.frame = Some(frame);
+    out.units = Some(units);
+    for l in &s.landmarks {
+        out.push(
+            l.id.clone(),
+            l.position
+                .map(|p| Frame::Ras.convert(frame, Point3::from(p.coords / units.to_mm()))),
+        );
+    }
+    out
+}
+
+fn write_study(dir: &Path) -> std::path::PathBuf {
+    std::fs::create_dir_all(dir.join("meshes")).unwrap();
+    std::fs::create_dir_all(dir.join("lm")).unwrap();
+    let formats: [[(&str, LandmarkFormat); 4]; 3] = [
+        [
+            ("json", LandmarkFormat::GnathosJson),
+            ("mrk.json", LandmarkFormat::SlicerMarkupsJson),
+            ("fcsv", LandmarkFormat::Fcsv),
+            ("csv", LandmarkFormat::CsvLong),
+        ],
+        [
+            ("pts", LandmarkFormat::Pts),
+            ("txt", LandmarkFormat::Morphologika),
+            ("csv", LandmarkFormat::CsvWide),
+            ("json", LandmarkFormat::GnathosJson),
+        ],
+        [
+            ("mrk.json", LandmarkFormat::SlicerMarkupsJson),
+            ("json", LandmarkFormat::GnathosJson),
+            ("fcsv", LandmarkFormat::Fcsv),
+            ("txt", LandmarkFormat::Morphologika),
+        ],
+    ];
+    let mut toml = String::from(
+        "name = \"three scaled grids\"\nscheme = \"paper31\"\nunits = \"mm\"\nframe = \"RAS\"\n",
+    );
+    for (s, scale) in SCALES.iter().enumerate() {
+        let id = format!("S{}", s + 1);
+        std::fs::write(dir.join(format!("meshes/{id}.grid")), format!("{scale}")).unwrap();
+        toml += &format!("\n[[specimens]]\nid = \"{id}\"\nmesh = \"meshes/{id}.grid\"\n");
+        for (k, (obs, ses)) in [("O1", 1), ("O1", 2), ("O2", 1), ("O2", 2)]
+            .into_iter()
+            .enumerate()
+        {
+            let (ext, fmt) = formats[s][k];
+            let mut set = marking(*scale, k);
+            if s == 2 && k == 0 {
+                set = to_frame_units(&set, Frame::Lps, Units::Mm); // Slicer file in LPS
+            }
+            if s == 2 && k == 1 {
+                set = to_frame_units(&set, Frame::Ras, Units::Cm); // gnathos JSON in cm
+            }
+            if fmt == LandmarkFormat::Pts {
+                set.frame = None; // pts declares nothing: the manifest's frame applies
+                set.units = None;
+            }
+            let file = format!("lm/{id}.{obs}.s{ses}.{ext}");
+            write_landmarks(
+                &dir.join(&file),
+                &[NamedLandmarkSet::new(Some(id.clone()), set)],
+                fmt,
+            )
+            .unwrap();
+            toml += &format!("  [[specimens.observations]]\n  observer = \"{obs}\"\n  session = {ses}\n  landmarks = \"{file}\"\n");
+        }
+    }
+    let p = dir.join("study.toml");
+    std::fs::write(&p, toml).unwrap();
+    p
+}
+
+fn load_grid(path: &Path) -> Result<TriMesh, String> {
+    let s: f64 = std::fs::read_to_string(path)
+        .map_err(|e| e.to_string())?
+        .trim()
+        .parse()
+        .map_err(|_| "bad scale".to_string())?;
+    Ok(common::grid(90, 2.0, s))
+}
+
+#[test]
+fn scaled_specimens_give_global_ratios_of_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let manifest = write_study(dir.path());
+    let study = load_study(Manifest::from_file(&manifest).unwrap()).unwrap();
+    for method in [DistanceMethod::Euclidean, DistanceMethod::Graph] {
+        let opts = StudyOptions {
+            method,
+            ..StudyOptions::default()
+        };
+        let r = run_study(&study, &load_grid, &opts).unwrap();
+        assert_eq!(r.reference_pair, ["1".to_string(), "7".to_string()]);
+        assert!(!r.precision.reference.as_ref().unwrap().fixed_by_user);
+        // 3 specimen pairs × (4 markings + consensus) × 2 sides × 11 pairs.
+        assert_eq!(r.global_ratios.len(), 3 * 5 * 2 * 11);
+        for g in &r.global_ratios {
+            assert!((g.global_ratio - 1.0).abs() < 1e-9, "{g:?}");
+        }
+        for s in r.summaries.iter().chain(&r.consensus_summaries) {
+            assert!(s.max_abs_deviation.unwrap() < 1e-9 && s.rms_deviation.unwrap() < 1e-9);
+        }
+        assert_eq!(r.summaries[2].count, 3 * 4 * 2 * 10);
+        // The marking is mirror-symmetric; the grid's diagonals are not, so edge-graph
+        // lengths differ between sides (e.g. 46·√2 + 10 vs 46 + 56 mm) while straight lines agree.
+        if method == DistanceMethod::Euclidean {
+            for a in &r.asymmetry {
+                assert!(a.asymmetry.abs() < 1e-9, "{a:?}");
+            }
+        }
+        assert_eq!(r.local_ratio_averages.len(), 4 * 2 * 11);
+        assert!(r
+            .local_ratio_averages
+            .iter()
+            .all(|a| a.count == 3 && a.sd.unwrap() < 1e-9));
+        for c in &r.checks {
+            assert!(c.max_snap_offset_mm < 0.6, "{c:?}");
+            assert_eq!(
+                c.sides.as_ref().unwrap().verdict,
+                gnathos_morpho::sides::SideVerdict::Consistent
+            );
+        }
+        assert!(r.local_ratios.iter().any(|l| l.observer == CONSENSUS));
+        // The precision analysis sees the normal noise: 1 and 7L/7R are the most precise.
+        let top: Vec<&str> = r.precision.ranking[..3]
+            .iter()
+            .map(String::as_str)
+            .collect();
+        assert!(
+            top.contains(&"1") && top.contains(&"7L") && top.contains(&"7R"),
+            "{top:?}"
+        );
+        let out = dir.path().join(format!("out-{}", method.as_str()));
+        let files = r.write_tables(&out).unwrap();
+        assert_eq!(files.len(), 7);
+        let gr_csv = std::fs::read_to_string(out.join("global_ratios.csv")).unwrap();
+        assert_eq!(gr_csv.lines().count(), 1 + r.global_ratios.len());
+        let json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap())
+                .unwrap();
+        assert_eq!(json["reference_pair"][1], "7");
+    }
+}
+
+#[test]
+fn manifest_problems_are_listed_together() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("a.grid"), "1").unwrap();
+    std::fs::write(dir.path().join("a.json"), "{}").unwrap();
+    let text = r#"
+name = "bad"
+scheme = "paper31"
+units = "inch"
+frame = "RAS"
+reference_pair = ["1", "77"]
+[[specimens]]
+id = "S1"
+mesh = "a.grid"
+  [[specimens.observations]]
+  observer = "O1"
+  session = 1
+  landmarks = "a.json"
+[[specimens]]
+id = "S1"
+mesh = "missing.ply"
+  [[specimens.observations]]
+  observer = "O2"
+  session = 0
+  landmarks = "nope.json"
+"#;
+    let p = dir.path().join("study.toml");
+    match Manifest::from_str_at(text, &p).unwrap_err() {
+        StudyError::Invalid { problems, .. } => {
+            let all = problems.join("\n");
+            for needle in [
+                "inch",
+                "77",
+                "used twice",
+                "missing.ply",
+                "nope.json",
+                "session 0",
+                "same (observer, session)",
+            ] {
+                assert!(all.contains(needle), "no '{needle}' in:\n{all}");
+            }
+        }
+        e => panic!("{e}"),
+    }
+    let e = Manifest::from_str_at("name = 1", &p).unwrap_err();
+    assert!(matches!(e, StudyError::Toml { .. }), "{e}");
+}
+
+#[test]
+fn landmark_files_not_matching_the_scheme_are_all_reported() {
+    let dir = tempfile::tempdir().unwrap();
+    let manifest = write_study(dir.path());
+    // Break two files: drop 5L from one, add an unknown id to another.
+    let mut a = common::paper31_set(1.0);
+    a.landmarks.retain(|l| l.id != "5L");
+    write_landmarks(
+        &dir.path().join("lm/S1.O1.s1.json"),
+        &[NamedLandmarkSet::new(None, a)],
+        LandmarkFormat::GnathosJson,
+    )
+    .unwrap();
+    let mut b = common::paper31_set(1.1);
+    b.push("99L", None);
+    write_landmarks(
+        &dir.path().join("lm/S2.O2.s2.json"),
+        &[NamedLandmarkSet::new(None, b)],
+        LandmarkFormat::GnathosJson,
+    )
+    .unwrap();
+    match load_study(Manifest::from_file(&manifest).unwrap()).unwrap_err() {
+        StudyError::Invalid { problems, .. } => {
+            assert_eq!(problems.len(), 2, "{problems:?}");
+            assert!(problems[0].contains("S1.O1.s1.json") && problems[0].contains("5L"));
+            assert!(problems[1].contains("S2.O2.s2.json") && problems[1].contains("99L"));
+        }
+        e => panic!("{e}"),
+    }
+}

@@ -643,7 +643,7 @@ impl Workspace {
         let n_targets = self.targets.iter().filter(|t| !t.skip).count();
         let mut bound = f64::INFINITY;
         let mut pops: usize = 0;
-        let check_every = if n_targets <= 32 { 1 } else { 64 };
+        let check_every = if n_targets <= 32 { 8 } else { 64 };
         while let Some(item) = self.heap.pop() {
             if early_exit && n_targets > 0 {
                 if pops % check_every == 0 || item.key >= bound {
@@ -677,7 +677,11 @@ impl Workspace {
             }
             self.windows[idx as usize] = w;
             // Targets inside this face.
-            let mut ti = self.face_target[w.face as usize];
+            let mut ti = self
+                .face_target
+                .get(w.face as usize)
+                .copied()
+                .unwrap_or(u32::MAX);
             while ti != u32::MAX {
                 let t = &mut self.targets[ti as usize];
                 let (d, _) = w.eval(t.in_frame[w.side as usize]);

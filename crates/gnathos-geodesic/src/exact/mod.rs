@@ -342,8 +342,8 @@ impl<'s, 'm> ExactField<'s, 'm> {
 }
 
 /// Matrix of exact geodesic distances between every pair of `points`: one propagation
-/// per point (in parallel with rayon), each stopped once every point is settled;
-/// symmetrised with the smaller of `d(i, j)` and `d(j, i)` (they agree to rounding).
+/// per point (sources in parallel with rayon), point `i` propagating only until points
+/// `i+1..` are settled (early exit); the lower triangle mirrors the upper one.
 pub fn distance_matrix(
     mesh: &TriMesh,
     points: &[SurfacePoint],
@@ -356,15 +356,17 @@ pub fn distance_matrix(
         return Ok(Vec::new());
     }
     let solver = ExactSolver::new(mesh);
-    let rows: Result<Vec<Vec<f64>>, GeodesicError> = points
-        .par_iter()
-        .map(|src| solver.distances_to(src, points))
+    let rows: Result<Vec<Vec<f64>>, GeodesicError> = (0..points.len())
+        .into_par_iter()
+        .with_max_len(1)
+        .map(|i| solver.distances_to(&points[i], &points[i + 1..]))
         .collect();
-    let mut m = rows?;
-    for i in 0..m.len() {
-        m[i][i] = 0.0;
-        for j in 0..i {
-            let d = m[i][j].min(m[j][i]);
+    let rows = rows?;
+    let n = points.len();
+    let mut m = vec![vec![0.0; n]; n];
+    for (i, row) in rows.iter().enumerate() {
+        for (k, &d) in row.iter().enumerate() {
+            let j = i + 1 + k;
             m[i][j] = d;
             m[j][i] = d;
         }

@@ -62,10 +62,20 @@ pub(crate) struct TextMetrics {
     pub descent: f32,
 }
 
-/// Measures one line of text at `size_px` (the font's em height in pixels).
+/// The ab_glyph scale whose em square is `size_px` pixels (CSS `font-size` semantics;
+/// ab_glyph's `PxScale` is the ascent-to-descent height instead).
+fn em_scale(f: &FontRef<'_>, size_px: f32) -> PxScale {
+    let ratio = match f.units_per_em() {
+        Some(upm) if upm > 0.0 => f.height_unscaled() / upm,
+        _ => 1.0,
+    };
+    PxScale::from(size_px * ratio)
+}
+
+/// Measures one line of text at `size_px` (the font's em size in pixels, like CSS).
 pub(crate) fn measure(size_px: f32, text: &str) -> Result<TextMetrics, FontError> {
     let f = font()?;
-    let s = f.as_scaled(PxScale::from(size_px));
+    let s = f.as_scaled(em_scale(&f, size_px));
     let mut width = 0.0;
     let mut prev = None;
     for c in text.chars() {
@@ -93,7 +103,7 @@ pub(crate) fn rasterize(
     mut plot: impl FnMut(i64, i64, f32),
 ) -> Result<(), FontError> {
     let f = font()?;
-    let scale = PxScale::from(size_px);
+    let scale = em_scale(&f, size_px);
     let s = f.as_scaled(scale);
     let mut caret = x;
     let mut prev = None;

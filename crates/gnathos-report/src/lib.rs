@@ -16,4 +16,5 @@ pub mod raster;
 pub use colormap::{colors_for, ColorBar, ColorMap};
 pub use image::Image;
 pub use raster::{render, Coloring, Framing, Lighting, Marker, MeshLayer, RenderOptions, View};
+pub mod html;
 pub mod plot;

@@ -188,6 +188,10 @@ pub(crate) struct Window {
     pub sy: f64,
     pub sigma: f64,
     pub parent: Origin,
+    /// Next window on the same side of the same face (list per half-edge).
+    pub next: u32,
+    /// Already propagated (its interval is then frozen).
+    pub done: bool,
 }
 
 impl Window {
@@ -234,6 +238,7 @@ struct Item {
     code: u32,
 }
 const VERTEX: u32 = 1 << 31;
+const NIL: u32 = u32::MAX;
 impl Eq for Item {}
 impl PartialOrd for Item {
     fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
@@ -282,10 +287,11 @@ pub(crate) struct Workspace {
     emitted: Vec<f64>,
     heap: BinaryHeap<Item>,
     pub windows: Vec<Window>,
-    free: Vec<u32>,
     /// Window indices popped (kept), in record mode.
     pub popped: Vec<u32>,
     face_target: Vec<u32>,
+    /// First window of each half-edge (side `3f + k`), `NIL` when none.
+    side_head: Vec<u32>,
     pub targets: Vec<Target>,
     pub record: bool,
     /// Statistics: windows created and propagated.
@@ -307,8 +313,9 @@ impl Workspace {
         }
         self.heap.clear();
         self.windows.clear();
-        self.free.clear();
         self.popped.clear();
+        self.side_head.clear();
+        self.side_head.resize(3 * geo.faces.len(), NIL);
         self.record = record;
         self.created = 0;
         self.propagated = 0;
@@ -423,15 +430,46 @@ impl Workspace {
         if !self.trim(geo, &mut w) {
             return;
         }
+        // Trim against the windows already on this half-edge (MMP-style): each keeps
+        // the part where it is not beaten by the other; ends only (conservative).
+        let mut prev = NIL;
+        let mut cur = self.side_head[i];
+        while cur != NIL {
+            let e = self.windows[cur as usize];
+            let next = e.next;
+            if !(e.b1 > e.b0) {
+                // Dead: unlink.
+                if prev == NIL {
+                    self.side_head[i] = next;
+                } else {
+                    self.windows[prev as usize].next = next;
+                }
+                cur = next;
+                continue;
+            }
+            let lo = w.b0.max(e.b0);
+            let hi = w.b1.min(e.b1);
+            if hi > lo {
+                let (w_worse, e_worse) = compare(&w, &e, lo, hi);
+                cut_ends(&mut w.b0, &mut w.b1, &w_worse);
+                if !e.done {
+                    let em = &mut self.windows[cur as usize];
+                    cut_ends(&mut em.b0, &mut em.b1, &e_worse);
+                }
+                if !(w.b1 > w.b0) {
+                    return;
+                }
+            }
+            prev = cur;
+            cur = next;
+        }
         self.created += 1;
         let key = w.min_distance();
-        let idx = if let Some(s) = self.free.pop() {
-            self.windows[s as usize] = w;
-            s
-        } else {
-            self.windows.push(w);
-            (self.windows.len() - 1) as u32
-        };
+        w.next = self.side_head[i];
+        w.done = false;
+        self.windows.push(w);
+        let idx = (self.windows.len() - 1) as u32;
+        self.side_head[i] = idx;
         self.heap.push(Item { key, code: idx });
     }
 
@@ -512,6 +550,8 @@ impl Workspace {
                     sy: s.1,
                     sigma,
                     parent,
+                    next: NIL,
+                    done: false,
                 }
             } else {
                 Window {
@@ -523,6 +563,8 @@ impl Workspace {
                     sy: s.1,
                     sigma,
                     parent,
+                    next: NIL,
+                    done: false,
                 }
             };
             self.push_window(geo, w);
@@ -668,13 +710,15 @@ impl Workspace {
             }
             let idx = item.code;
             let mut w = self.windows[idx as usize];
-            let alive = self.trim(geo, &mut w);
-            if !alive {
-                if !record {
-                    self.free.push(idx);
-                }
+            if !(w.b1 > w.b0) {
                 continue;
             }
+            let alive = self.trim(geo, &mut w);
+            if !alive {
+                self.windows[idx as usize].b1 = self.windows[idx as usize].b0;
+                continue;
+            }
+            w.done = true;
             self.windows[idx as usize] = w;
             // Targets inside this face.
             let mut ti = self
@@ -695,9 +739,6 @@ impl Workspace {
                 self.popped.push(idx);
             }
             self.propagate(geo, idx, &w);
-            if !record {
-                self.free.push(idx);
-            }
         }
     }
 
@@ -772,6 +813,80 @@ impl Workspace {
                     let s = (ex * rx + ey * ry, ex * ry - ey * rx);
                     self.emit_across(geo, f, (k + 1) % 3, vc, (m0, m1), s, w.sigma, origin);
                 }
+            }
+        }
+    }
+}
+
+/// Sub-intervals of `[lo, hi]` where `a` is worse than `b` and where `b` is worse than `a`.
+fn compare(a: &Window, b: &Window, lo: f64, hi: f64) -> ([(f64, f64); 3], [(f64, f64); 3]) {
+    let fa = |t: f64| a.sigma + (t - a.sx).hypot(a.sy);
+    let fb = |t: f64| b.sigma + (t - b.sx).hypot(b.sy);
+    // Breakpoints: roots of fa = fb (squared twice: a quadratic; spurious roots are
+    // harmless because every piece is classified by direct evaluation).
+    let (a1, b1, a2, b2) = (a.sx, a.sy, b.sx, b.sy);
+    let c = b.sigma - a.sigma;
+    let k = (a1 * a1 + b1 * b1 - a2 * a2 - b2 * b2) - c * c;
+    let m = 2.0 * (a2 - a1);
+    let qa = m * m - 4.0 * c * c;
+    let qb = 2.0 * m * k + 8.0 * c * c * a2;
+    let qc = k * k - 4.0 * c * c * (a2 * a2 + b2 * b2);
+    let mut cuts = [lo, hi, hi, hi];
+    let mut n = 1;
+    let mut add = |r: f64| {
+        if r.is_finite() && r > lo && r < hi {
+            cuts[n] = r;
+            n += 1;
+        }
+    };
+    let scale = qa.abs().max(qb.abs()).max(qc.abs());
+    if qa.abs() > 1e-12 * scale {
+        let disc = qb * qb - 4.0 * qa * qc;
+        if disc >= 0.0 {
+            let sq = disc.sqrt();
+            let q = -0.5 * (qb + qb.signum() * sq);
+            add(q / qa);
+            if q != 0.0 {
+                add(qc / q);
+            }
+        }
+    } else if qb != 0.0 {
+        add(-qc / qb);
+    }
+    cuts[n] = hi;
+    let pieces = &mut cuts[..=n];
+    pieces.sort_by(f64::total_cmp);
+    let mut a_worse = [(f64::NAN, f64::NAN); 3];
+    let mut b_worse = [(f64::NAN, f64::NAN); 3];
+    for j in 0..n {
+        let (x0, x1) = (pieces[j], pieces[j + 1]);
+        if !(x1 > x0) {
+            continue;
+        }
+        let mid = 0.5 * (x0 + x1);
+        let (va, vb) = (fa(mid), fb(mid));
+        let tol = TRIM_REL * va.abs().max(vb.abs());
+        if va > vb + tol {
+            a_worse[j] = (x0, x1);
+        } else if vb > va + tol {
+            b_worse[j] = (x0, x1);
+        }
+    }
+    (a_worse, b_worse)
+}
+
+/// Removes from `[b0, b1]` the listed pieces that touch its ends.
+fn cut_ends(b0: &mut f64, b1: &mut f64, pieces: &[(f64, f64); 3]) {
+    for _ in 0..3 {
+        for &(x0, x1) in pieces {
+            if x0.is_nan() {
+                continue;
+            }
+            if x0 <= *b0 && x1 > *b0 {
+                *b0 = x1;
+            }
+            if x1 >= *b1 && x0 < *b1 {
+                *b1 = x0;
             }
         }
     }

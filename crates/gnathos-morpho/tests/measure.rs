@@ -80,7 +80,8 @@ fn graph_lengths_equal_gnathos_geodesic_for_the_same_points() {
 
 #[test]
 fn exact_on_a_plane_is_the_straight_line() {
-    let mesh = common::grid(100, 2.0, 1.0);
+    // A coarser grid keeps the dev-profile run short; landmarks fall inside triangles.
+    let mesh = common::grid(50, 4.0, 1.0);
     let scheme = Scheme::paper31();
     match measure_pairs(
         &mesh,

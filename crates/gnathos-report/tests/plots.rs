@@ -202,17 +202,14 @@ fn histogram_shows_the_tolerance_and_share_within_it() {
     assert_eq!(h.bins().len(), 16);
     let (w, hh, px) = decode(&h.to_png().unwrap());
     assert_eq!((w, hh), (800, 400));
-    assert!(
-        px.iter().any(|p| *p == [200, 30, 30]),
-        "tolerance line colour"
-    );
+    assert!(px.contains(&[200, 30, 30]), "tolerance line colour");
     let empty = DistanceHistogram::new(vec![f64::NAN]);
     assert!(matches!(empty.to_svg(), Err(PlotError::Empty { .. })));
 }
 
 #[test]
 fn precision_bars_are_sorted_largest_first() {
-    let items = vec![
+    let items = [
         ("3", 0.4),
         ("7L", 1.3),
         ("1", f64::NAN),

@@ -1,0 +1,51 @@
+//! `gnathos`: the command-line front end. Thin: parsing, printing and exit codes here,
+//! every computation in the library crates.
+//!
+//! Exit codes: 0 success; 1 the work failed (bad input file, impossible request — the
+//! message says which file, where, and what was expected); 2 the command line itself was
+//! wrong (unknown flag, missing argument).
+
+mod cmd;
+mod colors;
+mod output;
+mod points;
+
+use clap::{Parser, Subcommand};
+
+/// Landmark-based 3D morphometrics of mandibles: read and check meshes, measure
+/// geodesic landmark distances, scale one mandible to another, compare surfaces.
+///
+/// Units are millimetres throughout; coordinate frames (RAS/LPS) are tracked and never
+/// mixed silently. Every command that prints results accepts --json.
+#[derive(Parser)]
+#[command(name = "gnathos", version, about, long_about, propagate_version = true)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Report what a mesh file holds: counts, size, topology, defects, a units guess.
+    Inspect(cmd::inspect::Args),
+    /// Convert a mesh between formats, optionally welding and cleaning it.
+    Convert(cmd::convert::Args),
+    /// Distance along the surface between two points, a path, or a distance field.
+    Geodesic(cmd::geodesic::Args),
+    /// Run the whole method on the built-in synthetic data set and write a report.
+    Demo(cmd::demo::Args),
+}
+
+fn main() {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Inspect(a) => cmd::inspect::run(a),
+        Command::Convert(a) => cmd::convert::run(a),
+        Command::Geodesic(a) => cmd::geodesic::run(a),
+        Command::Demo(a) => cmd::demo::run(a),
+    };
+    if let Err(e) = result {
+        eprintln!("error: {e:#}");
+        std::process::exit(1);
+    }
+}

@@ -37,10 +37,26 @@
 //! a vertex misses an interval by rounding, the path bends at the nearest interval end),
 //! so they are upper bounds that the propagation drives down to the exact value.
 
+// `!(a > b)` is deliberate throughout: it is also true when a value is NaN, so a
+// degenerate window is dropped instead of propagated.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
 use gnathos_mesh::TriMesh;
+
+/// `sqrt(x² + y²)` without libm's overflow-safe (and slow) `hypot`: distances here are
+/// mesh-sized, far from overflow.
+trait Hyp {
+    fn hyp(self, other: f64) -> f64;
+}
+impl Hyp for f64 {
+    #[inline(always)]
+    fn hyp(self, other: f64) -> f64 {
+        (self * self + other * other).sqrt()
+    }
+}
 
 /// A window ray that misses the opposite vertex by less than this fraction of the side
 /// length is taken to hit it (floating-point ties on symmetric meshes).
@@ -207,13 +223,13 @@ impl Window {
         };
         if t >= self.b0 && t <= self.b1 {
             (
-                self.sigma + (p[0] - self.sx).hypot(p[1] - self.sy),
+                self.sigma + (p[0] - self.sx).hyp(p[1] - self.sy),
                 t.clamp(self.b0, self.b1),
             )
         } else {
             let q = t.clamp(self.b0, self.b1);
             (
-                self.sigma + (q - self.sx).hypot(self.sy) + (p[0] - q).hypot(p[1]),
+                self.sigma + (q - self.sx).hyp(self.sy) + (p[0] - q).hyp(p[1]),
                 q,
             )
         }
@@ -227,7 +243,7 @@ impl Window {
         } else {
             0.0
         };
-        self.sigma + dx.hypot(self.sy)
+        self.sigma + dx.hyp(self.sy)
     }
 }
 
@@ -481,7 +497,7 @@ impl Workspace {
         let dx = self.dist[fv[side] as usize];
         let dy = self.dist[fv[(side + 1) % 3] as usize];
         let (sx, sy, sigma) = (w.sx, w.sy, w.sigma);
-        let value = |t: f64| sigma + (t - sx).hypot(sy);
+        let value = |t: f64| sigma + (t - sx).hyp(sy);
         if dx.is_finite() {
             // h(t) = value(t) − (dx + t) is non-increasing: keep t ≥ root.
             let h = |t: f64| value(t) - (dx + t);
@@ -762,10 +778,10 @@ impl Workspace {
         let origin = Origin::Window(idx);
         if tc >= w.b0 - eps && tc <= w.b1 + eps {
             let d = if tc >= w.b0 && tc <= w.b1 {
-                w.sigma + (cx - sx).hypot(cy - sy)
+                w.sigma + (cx - sx).hyp(cy - sy)
             } else {
                 let q = tc.clamp(w.b0, w.b1);
-                w.sigma + (q - sx).hypot(sy) + (cx - q).hypot(cy)
+                w.sigma + (q - sx).hyp(sy) + (cx - q).hyp(cy)
             };
             self.relax(geo, vc, d, origin);
         }
@@ -783,7 +799,7 @@ impl Workspace {
                 map_ray(sx, sy, w.b1, [0.0, 0.0], c)
             };
             if m1 > m0 {
-                let len = cx.hypot(cy);
+                let len = cx.hyp(cy);
                 if len > 0.0 {
                     let (ex, ey) = (cx / len, cy / len);
                     let s = (ex * sx + ey * sy, ex * sy - ey * sx);
@@ -806,7 +822,7 @@ impl Workspace {
             };
             if m1 > m0 {
                 let (dx, dy) = (l - cx, -cy);
-                let len = dx.hypot(dy);
+                let len = dx.hyp(dy);
                 if len > 0.0 {
                     let (ex, ey) = (dx / len, dy / len);
                     let (rx, ry) = (sx - cx, sy - cy);
@@ -819,9 +835,12 @@ impl Workspace {
 }
 
 /// Sub-intervals of `[lo, hi]` where `a` is worse than `b` and where `b` is worse than `a`.
-fn compare(a: &Window, b: &Window, lo: f64, hi: f64) -> ([(f64, f64); 3], [(f64, f64); 3]) {
-    let fa = |t: f64| a.sigma + (t - a.sx).hypot(a.sy);
-    let fb = |t: f64| b.sigma + (t - b.sx).hypot(b.sy);
+/// Up to three sub-intervals (unused slots are NaN).
+type Pieces = [(f64, f64); 3];
+
+fn compare(a: &Window, b: &Window, lo: f64, hi: f64) -> (Pieces, Pieces) {
+    let fa = |t: f64| a.sigma + (t - a.sx).hyp(a.sy);
+    let fb = |t: f64| b.sigma + (t - b.sx).hyp(b.sy);
     // Breakpoints: roots of fa = fb (squared twice: a quadratic; spurious roots are
     // harmless because every piece is classified by direct evaluation).
     let (a1, b1, a2, b2) = (a.sx, a.sy, b.sx, b.sy);
@@ -876,7 +895,7 @@ fn compare(a: &Window, b: &Window, lo: f64, hi: f64) -> ([(f64, f64); 3], [(f64,
 }
 
 /// Removes from `[b0, b1]` the listed pieces that touch its ends.
-fn cut_ends(b0: &mut f64, b1: &mut f64, pieces: &[(f64, f64); 3]) {
+fn cut_ends(b0: &mut f64, b1: &mut f64, pieces: &Pieces) {
     for _ in 0..3 {
         for &(x0, x1) in pieces {
             if x0.is_nan() {

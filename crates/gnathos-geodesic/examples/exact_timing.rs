@@ -42,4 +42,26 @@ fn main() {
         solver.pseudo_source_count(),
         stats
     );
+    // 31 farthest-point landmarks: the 31 × 31 matrix (rayon, early exit).
+    let pos = mesh.positions();
+    let mut idx = vec![src as usize];
+    let mut d: Vec<f64> = pos.iter().map(|q| (q - pos[idx[0]]).norm()).collect();
+    while idx.len() < 31 {
+        let i = (0..d.len()).fold(0, |b, i| if d[i] > d[b] { i } else { b });
+        idx.push(i);
+        for (j, q) in pos.iter().enumerate() {
+            d[j] = d[j].min((q - pos[i]).norm());
+        }
+    }
+    let pts: Vec<SurfacePoint> = idx
+        .iter()
+        .map(|&i| SurfacePoint::at_vertex(&mesh, i as u32).unwrap())
+        .collect();
+    let t = Instant::now();
+    let m = gnathos_geodesic::exact::distance_matrix(&mesh, &pts).unwrap();
+    println!(
+        "31x31 matrix {:.3}s (max {:.2} mm)",
+        t.elapsed().as_secs_f64(),
+        m.iter().flatten().fold(0.0f64, |a, &b| a.max(b))
+    );
 }

@@ -6,9 +6,9 @@
 //! `7R` — midline ids are shared by both sides.
 //!
 //! The built-in [`Scheme::paper31`] is the paper's: midline `1`, `2`, `3`; bilateral `4`..`17`
-//! (31 landmarks); the 11 pairs of its Figure 4; reference pair (1, 7). The paper names no
-//! landmark and flags none formally as palpable beyond saying 1 and 7 are easily palpable; this
-//! scheme flags `1`, `2`, `3` (the chin, palpable through the skin) and `7` as palpable.
+//! (31 landmarks); the 11 pairs of its Figure 4; reference pair (1, 7). The paper publishes no
+//! definitions: names, definitions and `palpable` flags are gnathos's own, the table of
+//! `docs/landmarks.md` (1 menton, 7 gonion, …; palpable: 1, 2, 5, 7, 8, 12, 13, 16).
 //!
 //! User schemes are TOML:
 //! ```toml
@@ -159,16 +159,36 @@ fn list(label: &str, ids: &[String]) -> String {
 impl Scheme {
     /// The paper's 31-landmark scheme.
     pub fn paper31() -> Self {
-        let mut landmarks = Vec::new();
-        for id in 1..=17 {
-            landmarks.push(LandmarkDef {
-                id: id.to_string(),
-                bilateral: id > 3,
-                name: None,
-                definition: None,
-                palpable: matches!(id, 1 | 2 | 3 | 7),
-            });
-        }
+        let table: [(&str, &str, bool); 17] = [
+            ("menton", "Lowest point of the symphysis in the midsagittal plane.", true),
+            ("pogonion", "Most anterior point of the chin (mental protuberance) in the midsagittal plane.", true),
+            ("infradentale", "Highest point of the alveolar crest between the lower central incisors, midsagittal.", false),
+            ("mental foramen", "Centre of the mental foramen on the lateral body surface, below the second premolar.", false),
+            ("mental tubercle", "Summit of the mental tubercle, lateral prominence of the chin's lower border.", true),
+            ("canine alveolar point", "Alveolar crest at the canine.", false),
+            ("gonion", "Where the bisector of the angle between the tangents to the lower border and to the posterior ramus border meets the contour of the angle.", true),
+            ("condylion", "Most superior point of the condylar head.", true),
+            ("coronion", "Tip (highest point) of the coronoid process.", false),
+            ("sigmoid notch", "Lowest point of the mandibular notch between coronoid and condyle.", false),
+            ("anterior ramus point", "Deepest (most posterior) point of the concavity of the anterior ramus border below the coronoid.", false),
+            ("posterior ramus point", "Deepest (most anterior) point of the concavity of the posterior ramus border below the condylar neck.", true),
+            ("antegonial notch", "Highest point of the concavity of the lower border in front of the angle.", true),
+            ("molar alveolar point", "Alveolar crest at the distal end of the second molar.", false),
+            ("lingula", "Tip of the lingula on the medial ramus surface.", false),
+            ("condylion laterale", "Lateral pole of the condylar head.", true),
+            ("mandibular foramen", "Centre of the mandibular foramen on the medial ramus surface, below and behind the lingula.", false),
+        ];
+        let landmarks = table
+            .iter()
+            .enumerate()
+            .map(|(k, (name, definition, palpable))| LandmarkDef {
+                id: (k + 1).to_string(),
+                bilateral: k >= 3,
+                name: Some(name.to_string()),
+                definition: Some(definition.to_string()),
+                palpable: *palpable,
+            })
+            .collect();
         let pairs = [
             (1, 9),
             (2, 8),

@@ -62,7 +62,8 @@ fn sd_tem_by_hand_and_reference_pair_choice() {
     assert!(l1.inter_tem.unwrap().abs() < 1e-12);
     // Ranking: 7L, 7R (exact) first, then 1, then the rest.
     assert_eq!(&r.ranking[..3], ["7L", "7R", "1"]);
-    // Reference pair: palpable scheme pairs are (3,7) and (1,7); 1 is more precise than 3.
+    // Reference pair: among the palpable scheme pairs (2,8) (5,16) (7,13) (8,12) (1,7), only
+    // (1,7) joins the precise landmark 1 to the exact 7.
     let reference = r.reference.unwrap();
     assert_eq!(reference.pair, ["1".to_string(), "7".to_string()]);
     assert!(!reference.fixed_by_user);

@@ -126,6 +126,29 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     std::fs::write(dir.join("precision.png"), p.to_png()?)?;
     std::fs::write(dir.join("precision.svg"), p.to_svg()?)?;
+    let real = std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../../shared/data/real/csg-mandible-test/Bone_A.stl"
+    ));
+    if real.exists() {
+        let mesh = gnathos_io::read_mesh(real)?.mesh;
+        let bb = mesh.bounding_box().ok_or("empty")?;
+        let c = (bb.min[0] + bb.max[0]) / 2.0;
+        let v: Vec<f64> = mesh.positions().iter().map(|p| (p.x - c).abs()).collect();
+        let colors = colors_for(
+            &v,
+            ColorMap::Sequential,
+            auto_range(&v, ColorMap::Sequential),
+        );
+        for view in [View::Frontal, View::Lateral, View::Inferior] {
+            let r = render(
+                &[MeshLayer::per_vertex(&mesh, &colors)],
+                &[],
+                &RenderOptions::new(view),
+            )?;
+            std::fs::write(dir.join(format!("bone_a_{}.png", view.name())), r.to_png()?)?;
+        }
+    }
     println!("wrote {}", dir.display());
     Ok(())
 }

@@ -297,7 +297,8 @@ impl IntrinsicTriangulation {
         let dy = -(l_ad * l_ad - dx * dx).max(0.0).sqrt();
         let l_cd = (cx - dx).hypot(cy - dy);
         // Both new triangles must have positive area (true when α + β > π).
-        if l_cd.is_nan() || l_cd <= 0.0
+        if l_cd.is_nan()
+            || l_cd <= 0.0
             || triangle_area(l_ca, l_ad, l_cd) <= 0.0
             || triangle_area(l_db, l_bc, l_cd) <= 0.0
         {

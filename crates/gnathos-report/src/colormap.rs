@@ -168,18 +168,16 @@ pub fn nice_ticks(lo: f64, hi: f64, max_count: usize) -> Vec<f64> {
     (first..=last).map(|k| k as f64 * step).collect()
 }
 
-/// Formats a tick value with as many decimals as its step needs.
-pub(crate) fn format_tick(v: f64, step: f64) -> String {
-    let decimals = if step >= 1.0 || step <= 0.0 {
-        0
-    } else {
-        ((-step.log10()).ceil() as usize).min(6)
-    };
-    let decimals = if decimals > 0 && (v / step).fract().abs() > 1e-6 {
-        decimals + 1
-    } else {
-        decimals
-    };
+/// Formats a tick value with as many decimals as its step needs (2.5 → "2.5", 0.25 →
+/// "0.25", 5 → "5"; at most 6 decimals).
+pub fn format_tick(v: f64, step: f64) -> String {
+    let step = step.abs();
+    let decimals = (0..=6usize)
+        .find(|&d| {
+            let x = step * 10f64.powi(d as i32);
+            (x - x.round()).abs() < 1e-6 * x.max(1.0)
+        })
+        .unwrap_or(6);
     let s = format!("{v:.decimals$}");
     if s.starts_with('-') && s.trim_start_matches(['-', '0', '.']).is_empty() {
         s[1..].to_string()
@@ -238,6 +236,7 @@ struct BarLayout {
     bar_top: f64,
     bar_bottom: f64,
     font_px: f64,
+    title_px: f64,
     ticks: Vec<(f64, String)>,
     lo: f64,
     hi: f64,
@@ -291,8 +290,18 @@ impl ColorBar {
                 (v, label)
             })
             .collect();
+        let bar_x = font_px * 0.8;
+        // Shrink the title to fit the width (measured with the vendored font).
+        let unit_width = font::measure(1.0, &self.title)?.width as f64;
+        let room = w as f64 - bar_x - 2.0;
+        let title_px = if unit_width > 0.0 {
+            (font_px * 1.1).min(room / unit_width).max(6.0)
+        } else {
+            font_px * 1.1
+        };
         Ok(BarLayout {
-            bar_x: font_px * 0.8,
+            bar_x,
+            title_px,
             bar_w: (w as f64 * 0.22).clamp(12.0, 40.0),
             bar_top,
             bar_bottom,
@@ -338,7 +347,7 @@ impl ColorBar {
             r#"<text x="{:.1}" y="{:.1}" font-size="{:.1}">{}</text>"#,
             l.bar_x,
             l.font_px * 1.4,
-            l.font_px * 1.1,
+            l.title_px,
             xml_escape(&self.title)
         );
         let _ = writeln!(
@@ -407,7 +416,7 @@ impl ColorBar {
         }
         font::draw_text(
             &mut c,
-            (l.font_px * 1.1) as f32,
+            l.title_px as f32,
             &self.title,
             (l.bar_x as f32, (l.font_px * 1.1) as f32),
             Anchor::LeftMiddle,

@@ -134,11 +134,15 @@ fn colour_bar_svg_has_the_ramp_and_mm_labels() {
     assert!(svg.contains("Distance &lt;mm&gt;"));
     let d = ColorBar::new(ColorMap::Diverging, (-1.0, 0.5), "Signed");
     let svg = d.to_svg().unwrap();
+    let labels: Vec<f64> = svg
+        .split("dominant-baseline=\"middle\">")
+        .skip(1)
+        .map(|t| t.split(" mm<").next().unwrap().parse::<f64>().unwrap())
+        .collect();
     assert!(
-        svg.contains(">-1.0 mm<") || svg.contains(">-1 mm<"),
-        "{svg}"
+        labels.contains(&-1.0) && labels.contains(&1.0),
+        "{labels:?}"
     );
-    assert!(svg.contains(">1.0 mm<") || svg.contains(">1 mm<"));
 }
 
 #[test]
@@ -190,4 +194,32 @@ fn colour_bar_png_decodes_red_at_the_top_and_green_at_the_bottom() {
     assert!(ColorBar::new(ColorMap::Sequential, (1.0, f64::NAN), "x")
         .to_svg()
         .is_err());
+}
+
+#[test]
+fn tick_labels_keep_the_decimals_their_step_needs() {
+    use gnathos_report::colormap::format_tick;
+    assert_eq!(format_tick(2.5, 2.5), "2.5");
+    assert_eq!(format_tick(7.5, 2.5), "7.5");
+    assert_eq!(format_tick(10.0, 2.5), "10.0");
+    assert_eq!(format_tick(0.25, 0.25), "0.25");
+    assert_eq!(format_tick(4.0, 1.0), "4");
+    assert_eq!(format_tick(-0.0, 0.5), "0.0");
+    assert_eq!(format_tick(-5.0, 5.0), "-5");
+    // Every label of a bar reads back as its tick value.
+    let bar = ColorBar::new(ColorMap::Diverging, (-10.0, 3.0), "Signed distance");
+    let svg = bar.to_svg().unwrap();
+    let ticks = nice_ticks(-10.0, 10.0, 100);
+    assert!(!ticks.is_empty());
+    let labels: Vec<f64> = svg
+        .split("dominant-baseline=\"middle\">")
+        .skip(1)
+        .map(|t| t.split(" mm<").next().unwrap().parse::<f64>().unwrap())
+        .collect();
+    assert!(labels.len() >= 3);
+    let step = labels[1] - labels[0];
+    for w in labels.windows(2) {
+        assert!((w[1] - w[0] - step).abs() < 1e-9, "{labels:?}");
+    }
+    assert!(labels.contains(&0.0) && labels.contains(&10.0) && labels.contains(&-10.0));
 }

@@ -2,7 +2,8 @@
 //! form matrices of Euclidean **or geodesic** inter-landmark distances.
 //!
 //! - **Form matrix** FM: the K × K matrix of distances between every pair of a specimen's K
-//!   landmarks ([`euclidean_form_matrix`], [`geodesic_form_matrix`]).
+//!   landmarks ([`euclidean_form_matrix`], [`geodesic_form_matrix`], and
+//!   [`specimen_form_matrix`] which snaps a landmark set first).
 //! - **Mean form** ([`mean_form`]): per entry, from the n specimens' squared distances
 //!   `e_i = d_i²` with moments `ê = (1/n) Σ e_i` and `v̂ = (1/n) Σ (e_i − ê)²`, Lele's
 //!   method-of-moments estimator under isotropic Gaussian landmark error in D dimensions,
@@ -26,6 +27,8 @@ use gnathos_mesh::{SurfacePoint, TriMesh};
 use nalgebra::{DMatrix, Point3};
 use serde::Serialize;
 
+use crate::measure::DistanceMethod;
+use crate::snap::{snap_to_surface, SnapOptions};
 use crate::stats::SplitMix64;
 
 /// A K × K symmetric matrix of inter-landmark distances (mm).
@@ -74,6 +77,46 @@ pub enum EdmaError {
     /// The geodesic solver failed.
     #[error("geodesic form matrix: {0}")]
     Geodesic(String),
+    /// A landmark needed for the form matrix is absent or unplaced.
+    #[error("{context}: landmark '{id}' is missing; EDMA needs every landmark on every specimen")]
+    MissingLandmark {
+        /// Which set.
+        context: String,
+        /// The id.
+        id: String,
+    },
+    /// Snapping refused the set.
+    #[error("{0}")]
+    Snap(String),
+}
+
+/// The form matrix of one specimen: the landmarks `ids` of `set` snapped to `mesh`, distances
+/// by `method` (straight lines between the snapped points for [`DistanceMethod::Euclidean`],
+/// surface geodesics otherwise).
+pub fn specimen_form_matrix(
+    mesh: &TriMesh,
+    set: &gnathos_mesh::LandmarkSet,
+    ids: &[String],
+    method: DistanceMethod,
+    snap: &SnapOptions,
+    context: &str,
+) -> Result<FormMatrix, EdmaError> {
+    let report =
+        snap_to_surface(mesh, set, snap, context).map_err(|e| EdmaError::Snap(e.to_string()))?;
+    let mut points = Vec::with_capacity(ids.len());
+    let mut positions = Vec::with_capacity(ids.len());
+    for id in ids {
+        let l = report.get(id).ok_or_else(|| EdmaError::MissingLandmark {
+            context: context.into(),
+            id: id.clone(),
+        })?;
+        points.push(l.surface_point);
+        positions.push(Point3::from(l.position));
+    }
+    match method.geodesic() {
+        None => Ok(euclidean_form_matrix(&positions)),
+        Some(m) => geodesic_form_matrix(mesh, &points, m),
+    }
 }
 
 /// The Euclidean form matrix of points.

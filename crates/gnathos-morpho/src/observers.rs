@@ -25,7 +25,7 @@ use std::collections::BTreeMap;
 
 use gnathos_mesh::{LandmarkSet, TriMesh};
 use nalgebra::Point3;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::scheme::Scheme;
 use crate::snap::{snap_to_surface, SnapError, SnapOptions, SnapReport};
@@ -101,7 +101,7 @@ pub fn consensus(
 }
 
 /// Precision of one landmark.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LandmarkPrecision {
     /// Landmark id.
     pub id: String,
@@ -126,7 +126,7 @@ pub struct LandmarkPrecision {
 }
 
 /// The chosen reference pair.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ReferenceChoice {
     /// Base ids.
     pub pair: [String; 2],
@@ -139,7 +139,7 @@ pub struct ReferenceChoice {
 }
 
 /// The precision analysis of a study.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PrecisionReport {
     /// Per landmark, in scheme order.
     pub landmarks: Vec<LandmarkPrecision>,

@@ -14,14 +14,14 @@
 //! confidence, e.g. 0.95). Markings of one specimen by several observers are not independent:
 //! feed consensus records (one per specimen) for an honest `n`.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::ratios::LocalRatioRecord;
 use crate::scheme::Side;
 use crate::stats::{mean, sample_sd, t_quantile};
 
 /// One predicted length.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PredictedLength {
     /// Base ids.
     pub pair: [String; 2],

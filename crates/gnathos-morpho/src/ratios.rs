@@ -9,13 +9,13 @@
 //! - asymmetry: `L_left / L_right − 1` per specimen, observer, session and pair;
 //! - LR averages over specimens per observer × session × side × pair (the paper's Figure 7).
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::scheme::Side;
 use crate::stats::{mean, rms, sample_sd};
 
 /// One local ratio.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LocalRatioRecord {
     /// Specimen id.
     pub specimen: String,
@@ -36,7 +36,7 @@ pub struct LocalRatioRecord {
 }
 
 /// One global ratio.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct GlobalRatioRecord {
     /// Specimen a (numerator).
     pub specimen_a: String,
@@ -55,7 +55,7 @@ pub struct GlobalRatioRecord {
 }
 
 /// Summary of a set of global ratios.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RatioSummary {
     /// `left`, `right` or `overall`.
     pub scope: String,
@@ -68,7 +68,7 @@ pub struct RatioSummary {
 }
 
 /// One left/right comparison.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct AsymmetryRecord {
     /// Specimen.
     pub specimen: String,
@@ -87,7 +87,7 @@ pub struct AsymmetryRecord {
 }
 
 /// Mean LR over specimens (Figure 7).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LocalRatioAverage {
     /// Observer.
     pub observer: String,

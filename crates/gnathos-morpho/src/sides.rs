@@ -23,7 +23,7 @@
 
 use gnathos_mesh::{LandmarkSet, TriMesh};
 use nalgebra::{Point3, Vector3};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::scheme::Scheme;
 
@@ -46,7 +46,7 @@ impl Default for SideCheckOptions {
 }
 
 /// The verdict.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum SideVerdict {
     /// Left and right as labelled.
@@ -58,7 +58,7 @@ pub enum SideVerdict {
 }
 
 /// The outcome of [`check_sides`].
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SideCheck {
     /// Normalised chirality (see the module docs).
     pub chirality: f64,

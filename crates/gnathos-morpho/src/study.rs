@@ -376,7 +376,7 @@ impl Default for StudyOptions {
 }
 
 /// Snapping and side check of one marking.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct MarkingCheck {
     /// Specimen.
     pub specimen: String,
@@ -393,7 +393,7 @@ pub struct MarkingCheck {
 }
 
 /// Everything a study computes; serialises to JSON, tables via [`StudyResults::write_tables`].
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct StudyResults {
     /// Study name.
     pub name: String,
@@ -668,6 +668,75 @@ impl StudyResults {
             written.push(p);
         }
         Ok(written)
+    }
+}
+
+/// Why saved study results could not be read back.
+#[derive(Debug, thiserror::Error)]
+pub enum ResultsReadError {
+    /// The file could not be read.
+    #[error("cannot read study results {}: {source}", path.display())]
+    Io {
+        /// File.
+        path: PathBuf,
+        /// OS error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// Not the JSON `write_tables` writes.
+    #[error("{}: line {line}, column {column}: expected the results.json written by `gnathos study`: {message}", path.display())]
+    Json {
+        /// File.
+        path: PathBuf,
+        /// Line.
+        line: usize,
+        /// Column.
+        column: usize,
+        /// Parser message.
+        message: String,
+    },
+}
+
+impl StudyResults {
+    /// Reads `results.json` from a folder written by [`StudyResults::write_tables`] (or the file itself).
+    pub fn read(dir_or_file: &Path) -> Result<Self, ResultsReadError> {
+        let path = if dir_or_file.is_dir() {
+            dir_or_file.join("results.json")
+        } else {
+            dir_or_file.to_path_buf()
+        };
+        let text = std::fs::read_to_string(&path).map_err(|source| ResultsReadError::Io {
+            path: path.clone(),
+            source,
+        })?;
+        serde_json::from_str(&text).map_err(|e| ResultsReadError::Json {
+            path,
+            line: e.line(),
+            column: e.column(),
+            message: e.to_string(),
+        })
+    }
+
+    /// Predicts every pair length from the reference length measured on a new subject, from
+    /// the consensus markings (one per specimen; see [`crate::predict`]).
+    pub fn predict(
+        &self,
+        reference_length: f64,
+        confidence: f64,
+    ) -> Result<Vec<crate::predict::PredictedLength>, crate::predict::PredictError> {
+        let consensus: Vec<LocalRatioRecord> = self
+            .local_ratios
+            .iter()
+            .filter(|r| r.observer == CONSENSUS)
+            .cloned()
+            .collect();
+        crate::predict::predict_lengths(
+            &consensus,
+            &self.reference_pair,
+            None,
+            reference_length,
+            confidence,
+        )
     }
 }
 

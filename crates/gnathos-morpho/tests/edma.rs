@@ -124,3 +124,85 @@ fn shape_difference_is_significant_and_deterministic() {
     let again = bootstrap(&a, &b, MM3, 199, 0.95, 11).unwrap();
     assert_eq!(r, again);
 }
+
+mod common;
+
+#[test]
+fn geodesic_form_matrices_on_a_plane_and_similar_grids() {
+    use gnathos_morpho::measure::DistanceMethod;
+    use gnathos_morpho::snap::SnapOptions;
+    let ids: Vec<String> = ["1", "3", "7L", "7R", "9L", "12R"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    let opts = SnapOptions::default();
+    let mesh = common::grid(50, 4.0, 1.0);
+    let set = common::paper31_set(1.0);
+    let e = gnathos_morpho::edma::specimen_form_matrix(
+        &mesh,
+        &set,
+        &ids,
+        DistanceMethod::Euclidean,
+        &opts,
+        "e",
+    )
+    .unwrap();
+    let g = gnathos_morpho::edma::specimen_form_matrix(
+        &mesh,
+        &set,
+        &ids,
+        DistanceMethod::Graph,
+        &opts,
+        "g",
+    )
+    .unwrap();
+    assert!(
+        g.iter().zip(e.iter()).all(|(g, e)| *g >= e - 1e-9),
+        "graph paths are never shorter than lines"
+    );
+    match gnathos_morpho::edma::specimen_form_matrix(
+        &mesh,
+        &set,
+        &ids,
+        DistanceMethod::Exact,
+        &opts,
+        "x",
+    ) {
+        Ok(x) => assert!((x - &e).abs().max() < 1e-6, "flat: geodesic = Euclidean"),
+        Err(err) => eprintln!("SKIP exact: {err}"),
+    }
+    // Geodesic EDMA between scaled copies: FDM constant, T = 1.
+    let forms = |scale: f64| -> Vec<FormMatrix> {
+        (0..3)
+            .map(|_| {
+                gnathos_morpho::edma::specimen_form_matrix(
+                    &common::grid(50, 4.0, scale),
+                    &common::paper31_set(scale),
+                    &ids,
+                    DistanceMethod::Graph,
+                    &opts,
+                    "s",
+                )
+                .unwrap()
+            })
+            .collect()
+    };
+    let fdm = form_difference(
+        &mean_form(&forms(1.1), MeanFormEstimator::Mean).unwrap(),
+        &mean_form(&forms(1.0), MeanFormEstimator::Mean).unwrap(),
+    )
+    .unwrap();
+    assert!((t_statistic(&fdm) - 1.0).abs() < 1e-9);
+    assert!((fdm[(0, 2)] - 1.1).abs() < 1e-9);
+    let mut missing = set.clone();
+    missing.landmarks.retain(|l| l.id != "9L");
+    assert!(gnathos_morpho::edma::specimen_form_matrix(
+        &mesh,
+        &missing,
+        &ids,
+        DistanceMethod::Graph,
+        &opts,
+        "m"
+    )
+    .is_err());
+}

@@ -176,6 +176,32 @@ fn scaled_specimens_give_global_ratios_of_one() {
             serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap())
                 .unwrap();
         assert_eq!(json["reference_pair"][1], "7");
+        // results.json reads back to the same results, and drives prediction.
+        let back = gnathos_morpho::study::StudyResults::read(&out).unwrap();
+        assert_eq!(back, r);
+        let s1 = |pair: &[String; 2], side| {
+            r.local_ratios
+                .iter()
+                .find(|l| {
+                    l.observer == CONSENSUS
+                        && l.specimen == "S1"
+                        && &l.pair == pair
+                        && l.side == side
+                })
+                .unwrap()
+                .length
+        };
+        let measured = 57.0;
+        let pred = back.predict(measured, 0.95).unwrap();
+        assert_eq!(pred.len(), 22);
+        for p in &pred {
+            // Similar specimens: q = L(p) / L(1,7) is the same on every specimen (per side), so
+            // the prediction is exact and the interval has zero width.
+            let truth = s1(&p.pair, p.side) / s1(&r.reference_pair, p.side) * measured;
+            assert!((p.length - truth).abs() < 1e-6, "{p:?} vs {truth}");
+            assert!(p.upper.unwrap() - p.lower.unwrap() < 1e-6);
+            assert_eq!(p.n, 3);
+        }
     }
 }
 

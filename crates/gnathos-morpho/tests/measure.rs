@@ -111,6 +111,37 @@ fn exact_on_a_plane_is_the_straight_line() {
 }
 
 #[test]
+fn heat_on_a_plane_is_close_to_the_straight_line() {
+    let mesh = common::grid(50, 4.0, 1.0);
+    let scheme = Scheme::paper31();
+    match measure_pairs(
+        &mesh,
+        &common::paper31_set(1.0),
+        &scheme,
+        None,
+        DistanceMethod::Heat,
+        &SnapOptions::default(),
+        "S1",
+    ) {
+        Ok((m, _)) => {
+            for p in &m.pairs {
+                let (g, e) = (p.geodesic.unwrap(), p.euclidean.unwrap());
+                // The heat method is approximate: within 3 % (and 2 mm) of the exact distance here.
+                assert!(
+                    (g - e).abs() < 0.03 * e + 2.0,
+                    "{:?} heat {g} vs {e}",
+                    p.ids
+                );
+            }
+        }
+        Err(MeasureError::Geodesic { source, .. }) => {
+            eprintln!("SKIP: heat method not available: {source}")
+        }
+        Err(e) => panic!("{e}"),
+    }
+}
+
+#[test]
 fn local_ratios_are_scale_invariant_and_missing_propagates() {
     let scheme = Scheme::paper31();
     let opts = SnapOptions::default();

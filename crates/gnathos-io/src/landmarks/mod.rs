@@ -11,8 +11,8 @@
 //! | TPS (Rohlf) | [`tps`] | `.tps` | none (`SCALE=` is applied) | `NA` (negative values are coordinates) |
 //!
 //! [`read_landmarks`] picks the format by extension (and tells `.mrk.json` from gnathos
-//! `.json` by content); [`write_landmarks`] writes atomically (temporary file in the same
-//! folder, then rename). See `docs/formats.md`.
+//! `.json` by content); [`write_landmarks`] writes atomically with [`crate::write_atomic`]
+//! (temporary file in the same folder, then rename). See `docs/formats.md`.
 
 pub mod csv;
 pub mod fcsv;
@@ -276,15 +276,9 @@ pub enum LandmarkWriteError {
         /// Why.
         problem: WriteProblem,
     },
-    /// The OS refused.
-    #[error("cannot write {}: {source}", path.display())]
-    Io {
-        /// The file.
-        path: PathBuf,
-        /// The OS error.
-        #[source]
-        source: std::io::Error,
-    },
+    /// The operating system refused (see [`crate::write_atomic`]).
+    #[error(transparent)]
+    Write(#[from] crate::WriteError),
 }
 
 /// Guesses the format of a file from its name and content (`.json` files are Slicer markups
@@ -405,35 +399,7 @@ pub fn write_landmarks(
             path: path.to_path_buf(),
             problem,
         })?;
-    write_text_atomic(path, text.as_bytes()).map_err(|source| LandmarkWriteError::Io {
-        path: path.to_path_buf(),
-        source,
-    })
-}
-
-/// Local atomic write: temporary sibling file, flush, rename.
-fn write_text_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    use std::io::Write;
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let file_name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "landmarks".into());
-    let tmp = dir.join(format!(".{file_name}.{}.tmp", std::process::id()));
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        drop(f);
-        std::fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
+    crate::write_atomic(path, text.as_bytes()).map_err(LandmarkWriteError::Write)
 }
 
 /// Shortens text quoted in error messages.

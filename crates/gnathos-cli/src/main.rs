@@ -32,6 +32,8 @@ enum Command {
     Convert(cmd::convert::Args),
     /// Distance along the surface between two points, a path, or a distance field.
     Geodesic(cmd::geodesic::Args),
+    /// Write a synthetic class of mandibles with truth and simulated observer landmarks.
+    Synth(cmd::synth::Args),
     /// Run the whole method on the built-in synthetic data set and write a report.
     Demo(cmd::demo::Args),
 }
@@ -42,6 +44,7 @@ fn main() {
         Command::Inspect(a) => cmd::inspect::run(a),
         Command::Convert(a) => cmd::convert::run(a),
         Command::Geodesic(a) => cmd::geodesic::run(a),
+        Command::Synth(a) => cmd::synth::run(a),
         Command::Demo(a) => cmd::demo::run(a),
     };
     if let Err(e) = result {

@@ -4,3 +4,4 @@ pub mod convert;
 pub mod demo;
 pub mod geodesic;
 pub mod inspect;
+pub mod synth;

@@ -419,6 +419,19 @@ pub struct StudyResults {
     pub asymmetry: Vec<AsymmetryRecord>,
     /// LR averages per observer × session (Figure 7).
     pub local_ratio_averages: Vec<LocalRatioAverage>,
+    /// EDMA mean forms of the consensus markings, when every specimen has the landmarks.
+    pub edma: Option<StudyEdma>,
+}
+
+/// EDMA mean forms over the study's specimens (consensus markings, snapped).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StudyEdma {
+    /// Landmark ids (rows and columns), the scheme ids placed on every specimen.
+    pub ids: Vec<String>,
+    /// Euclidean mean form, Lele's moment estimator (D = 3), mm.
+    pub euclidean_mean_form: Vec<Vec<f64>>,
+    /// Geodesic mean form (plain mean of the geodesic form matrices) when the method is geodesic, mm.
+    pub geodesic_mean_form: Option<Vec<Vec<f64>>>,
 }
 
 /// Observer name used for consensus records.
@@ -463,6 +476,7 @@ pub fn run_study(
         .unwrap_or_else(|| scheme.reference_pair.clone());
     let mut checks = Vec::new();
     let mut local = Vec::new();
+    let mut consensus_sets = Vec::new();
     for (entry, obs) in c.manifest.specimens.iter().zip(&study.specimens) {
         let mut mesh = load_mesh(&entry.mesh).map_err(|message| StudyError::Mesh {
             specimen: entry.id.clone(),
@@ -481,6 +495,7 @@ pub fn run_study(
             &options.snap,
             &format!("specimen {} consensus", entry.id),
         )?;
+        consensus_sets.push((mesh.clone(), cons.clone()));
         let markings = obs
             .observations
             .iter()
@@ -509,6 +524,7 @@ pub fn run_study(
             local.extend(records_of(&entry.id, observer, session, &m));
         }
     }
+    let edma = study_edma(scheme, &consensus_sets, options);
     let grs = global_ratios(&local);
     let (cons_gr, obs_gr): (Vec<_>, Vec<_>) =
         grs.iter().cloned().partition(|g| g.observer == CONSENSUS);
@@ -530,6 +546,49 @@ pub fn run_study(
         local_ratio_averages: local_ratio_averages(&obs_local),
         global_ratios: grs,
         local_ratios: local,
+        edma,
+    })
+}
+
+fn to_rows(m: &crate::edma::FormMatrix) -> Vec<Vec<f64>> {
+    (0..m.nrows())
+        .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
+        .collect()
+}
+
+/// Mean forms of the consensus markings; `None` when fewer than 2 landmarks are common.
+fn study_edma(
+    scheme: &Scheme,
+    sets: &[(TriMesh, LandmarkSet)],
+    options: &StudyOptions,
+) -> Option<StudyEdma> {
+    use crate::edma::{mean_form, specimen_form_matrix, MeanFormEstimator};
+    let ids: Vec<String> = scheme
+        .ids()
+        .into_iter()
+        .filter(|id| sets.iter().all(|(_, s)| s.position(id).is_some()))
+        .collect();
+    if ids.len() < 2 || sets.is_empty() {
+        return None;
+    }
+    let forms = |method| -> Option<Vec<crate::edma::FormMatrix>> {
+        sets.iter()
+            .map(|(m, s)| specimen_form_matrix(m, s, &ids, method, &options.snap, "consensus").ok())
+            .collect()
+    };
+    let euclidean = mean_form(
+        &forms(DistanceMethod::Euclidean)?,
+        MeanFormEstimator::Moments { dimension: 3 },
+    )
+    .ok()?;
+    let geodesic = match options.method.geodesic() {
+        Some(_) => forms(options.method).and_then(|f| mean_form(&f, MeanFormEstimator::Mean).ok()),
+        None => None,
+    };
+    Some(StudyEdma {
+        ids,
+        euclidean_mean_form: to_rows(&euclidean),
+        geodesic_mean_form: geodesic.as_ref().map(to_rows),
     })
 }
 

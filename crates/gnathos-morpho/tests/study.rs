@@ -167,6 +167,42 @@ fn scaled_specimens_give_global_ratios_of_one() {
             top.contains(&"1") && top.contains(&"7L") && top.contains(&"7R"),
             "{top:?}"
         );
+        // EDMA mean forms of the consensus over the three scaled copies (scales s = 1, 1.1, 0.9):
+        // each distance is d·s, so e = d²s²; Lele's estimator gives δ⁴ = ê² − 1.5 v̂ by hand.
+        let edma = r.edma.as_ref().unwrap();
+        assert_eq!(edma.ids.len(), 31);
+        let (i, j) = (
+            edma.ids.iter().position(|x| x == "1").unwrap(),
+            edma.ids.iter().position(|x| x == "9R").unwrap(),
+        );
+        let d = common::paper31_set(1.0).position("1").unwrap()
+            - common::paper31_set(1.0).position("9R").unwrap();
+        let d = d.xy().norm(); // snapped to z = 0
+        let e: Vec<f64> = SCALES.iter().map(|s| (d * s).powi(2)).collect();
+        let em = e.iter().sum::<f64>() / 3.0;
+        let v = e.iter().map(|x| (x - em).powi(2)).sum::<f64>() / 3.0;
+        assert!((edma.euclidean_mean_form[i][j] - (em * em - 1.5 * v).sqrt().sqrt()).abs() < 1e-9);
+        match method {
+            DistanceMethod::Graph => {
+                let g = edma.geodesic_mean_form.as_ref().unwrap()[i][j];
+                let s1 = r
+                    .local_ratios
+                    .iter()
+                    .find(|l| {
+                        l.observer == CONSENSUS
+                            && l.specimen == "S1"
+                            && l.pair == ["1".to_string(), "9".to_string()]
+                            && l.side == gnathos_morpho::scheme::Side::Right
+                    })
+                    .unwrap()
+                    .length;
+                assert!(
+                    (g - s1 * (1.0 + 1.1 + 0.9) / 3.0).abs() < 1e-9,
+                    "{g} vs {s1}"
+                );
+            }
+            _ => assert!(edma.geodesic_mean_form.is_none()),
+        }
         let out = dir.path().join(format!("out-{}", method.as_str()));
         let files = r.write_tables(&out).unwrap();
         assert_eq!(files.len(), 7);

@@ -42,6 +42,9 @@ fn main() {
         solver.pseudo_source_count(),
         stats
     );
+    if std::env::var("NOMAT").is_ok() {
+        return;
+    }
     // 31 farthest-point landmarks: the 31 × 31 matrix (rayon, early exit).
     let pos = mesh.positions();
     let mut idx = vec![src as usize];

@@ -310,6 +310,9 @@ pub(crate) struct Workspace {
     side_head: Vec<u32>,
     pub targets: Vec<Target>,
     pub record: bool,
+    /// Windows and pseudo-source events whose smallest distance exceeds this are never
+    /// queued (a known upper bound of every distance the query needs).
+    limit: f64,
     /// Statistics: windows created and propagated.
     pub created: usize,
     /// Windows propagated.
@@ -317,7 +320,7 @@ pub(crate) struct Workspace {
 }
 
 impl Workspace {
-    fn reset(&mut self, geo: &Geometry, record: bool) {
+    fn reset(&mut self, geo: &Geometry, record: bool, limit: f64) {
         let nv = geo.vertex_count;
         self.dist.clear();
         self.dist.resize(nv, f64::INFINITY);
@@ -333,6 +336,7 @@ impl Workspace {
         self.side_head.clear();
         self.side_head.resize(3 * geo.faces.len(), NIL);
         self.record = record;
+        self.limit = limit;
         self.created = 0;
         self.propagated = 0;
     }
@@ -384,7 +388,7 @@ impl Workspace {
             if self.record {
                 self.pred[v as usize] = origin;
             }
-            if geo.pseudo[v as usize] {
+            if geo.pseudo[v as usize] && d <= self.limit {
                 self.heap.push(Item {
                     key: d,
                     code: VERTEX | v,
@@ -479,8 +483,11 @@ impl Workspace {
             prev = cur;
             cur = next;
         }
-        self.created += 1;
         let key = w.min_distance();
+        if !(key <= self.limit) {
+            return;
+        }
+        self.created += 1;
         w.next = self.side_head[i];
         w.done = false;
         self.windows.push(w);
@@ -662,6 +669,7 @@ impl Workspace {
     }
 
     /// Runs the propagation. With `early_exit`, stops once every target is settled.
+    /// Nothing farther than `limit` is propagated (`f64::INFINITY`: no limit).
     pub fn run(
         &mut self,
         geo: &Geometry,
@@ -669,8 +677,9 @@ impl Workspace {
         sources: &[Source],
         early_exit: bool,
         record: bool,
+        limit: f64,
     ) {
-        self.reset(geo, record);
+        self.reset(geo, record, limit);
         for t in &mut self.targets {
             t.best = f64::INFINITY;
             t.origin = Origin::None;

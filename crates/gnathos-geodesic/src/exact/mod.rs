@@ -117,7 +117,7 @@ impl<'m> ExactSolver<'m> {
         Ok(WORKSPACE.with(|ws| {
             let mut ws = ws.borrow_mut();
             ws.set_targets(&self.geo, Vec::new());
-            ws.run(&self.geo, self.mesh, &src, false, false);
+            ws.run(&self.geo, self.mesh, &src, false, false, f64::INFINITY);
             let stats = PropagationStats {
                 windows_created: ws.created,
                 windows_propagated: ws.propagated,
@@ -158,6 +158,19 @@ impl<'m> ExactSolver<'m> {
         sources: &[SurfacePoint],
         targets: &[SurfacePoint],
     ) -> Result<Vec<f64>, GeodesicError> {
+        self.multi_distances_within(sources, targets, f64::INFINITY)
+    }
+
+    /// Like [`ExactSolver::multi_distances_to`], given an upper bound `limit` of every
+    /// target's distance (a length of real surface paths, e.g. the edge-graph distance):
+    /// nothing farther is propagated. A `limit` below a target's true distance leaves
+    /// that target with an upper bound only (or `f64::INFINITY`).
+    fn multi_distances_within(
+        &self,
+        sources: &[SurfacePoint],
+        targets: &[SurfacePoint],
+        limit: f64,
+    ) -> Result<Vec<f64>, GeodesicError> {
         let src = self.sources(sources)?;
         for t in targets {
             check_point(self.mesh, t)?;
@@ -174,7 +187,7 @@ impl<'m> ExactSolver<'m> {
         Ok(WORKSPACE.with(|ws| {
             let mut ws = ws.borrow_mut();
             ws.set_targets(&self.geo, tg);
-            ws.run(&self.geo, self.mesh, &src, true, false);
+            ws.run(&self.geo, self.mesh, &src, true, false, limit);
             (0..targets.len())
                 .map(|i| ws.target_value(&self.geo, self.mesh, i).0)
                 .collect()
@@ -196,7 +209,7 @@ impl<'m> ExactSolver<'m> {
     pub fn field(&self, sources: &[SurfacePoint]) -> Result<ExactField<'_, 'm>, GeodesicError> {
         let src = self.sources(sources)?;
         let mut ws = Workspace::default();
-        ws.run(&self.geo, self.mesh, &src, false, true);
+        ws.run(&self.geo, self.mesh, &src, false, true, f64::INFINITY);
         Ok(ExactField::new(self, src, ws))
     }
 
@@ -212,7 +225,7 @@ impl<'m> ExactSolver<'m> {
         let mut ws = Workspace::default();
         let tg = self.targets(std::slice::from_ref(to), &[true]);
         ws.set_targets(&self.geo, tg);
-        ws.run(&self.geo, self.mesh, &src, true, true);
+        ws.run(&self.geo, self.mesh, &src, true, true, f64::INFINITY);
         Ok(ExactField::new(self, src, ws))
     }
 }
@@ -341,9 +354,15 @@ impl<'s, 'm> ExactField<'s, 'm> {
     }
 }
 
-/// Matrix of exact geodesic distances between every pair of `points`: one propagation
-/// per point (sources in parallel with rayon), point `i` propagating only until points
-/// `i+1..` are settled (early exit); the lower triangle mirrors the upper one.
+/// Matrix of exact geodesic distances between every pair of `points`.
+///
+/// Each pair needs one propagation from either end, stopped once its targets are
+/// settled (early exit), so pairs are assigned to rows to keep every row's radius small:
+/// edge-graph distances (Dijkstra, upper bounds of the exact ones) are computed first;
+/// pairs are visited from the longest down and given to an end whose radius already
+/// covers them, else to the end with the larger radius, which grows to cover them. Each
+/// row then propagates only up to its largest graph distance (windows beyond are never
+/// queued). Rows run in parallel (rayon), the largest first; the matrix is symmetric.
 pub fn distance_matrix(
     mesh: &TriMesh,
     points: &[SurfacePoint],
@@ -352,21 +371,82 @@ pub fn distance_matrix(
         check_point(mesh, p)?;
     }
     check_same_component(mesh, points)?;
-    if points.is_empty() {
+    let n = points.len();
+    if n == 0 {
         return Ok(Vec::new());
     }
+    // Upper bounds from the edge graph: graph distance to a face corner, then straight.
+    let pos = mesh.positions();
+    let graph_rows: Result<Vec<Vec<f64>>, GeodesicError> = points
+        .par_iter()
+        .map(|p| {
+            let g = crate::graph::distances(mesh, std::slice::from_ref(p))?;
+            Ok(points
+                .iter()
+                .map(|q| {
+                    let x = q.position(mesh);
+                    mesh.faces()[q.face as usize]
+                        .iter()
+                        .map(|&c| g[c as usize] + (pos[c as usize] - x).norm())
+                        .fold(f64::INFINITY, f64::min)
+                })
+                .collect())
+        })
+        .collect();
+    let graph_rows = graph_rows?;
+    let mut pairs: Vec<(f64, usize, usize)> = Vec::with_capacity(n * (n - 1) / 2);
+    for i in 0..n {
+        for j in i + 1..n {
+            pairs.push((graph_rows[i][j].min(graph_rows[j][i]), i, j));
+        }
+    }
+    pairs.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let mut radius = vec![0.0f64; n];
+    let mut row_targets: Vec<Vec<usize>> = vec![Vec::new(); n];
+    for &(d, i, j) in &pairs {
+        // An end that already covers the pair takes it; else the end with the larger
+        // radius grows (the cheaper growth when cost rises with the radius).
+        let row = if radius[i] >= d || (radius[j] < d && radius[i] >= radius[j]) {
+            i
+        } else {
+            j
+        };
+        radius[row] = radius[row].max(d);
+        row_targets[row].push(if row == i { j } else { i });
+    }
+    let mut order: Vec<usize> = (0..n).filter(|&i| !row_targets[i].is_empty()).collect();
+    order.sort_by(|&a, &b| radius[b].total_cmp(&radius[a]));
     let solver = ExactSolver::new(mesh);
-    let rows: Result<Vec<Vec<f64>>, GeodesicError> = (0..points.len())
+    // Longest rows first, each worker taking the next row (longest-processing-time).
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let workers = rayon::current_num_threads().clamp(1, order.len().max(1));
+    type Rows = Vec<(usize, Vec<f64>)>;
+    let results: Result<Vec<Rows>, GeodesicError> = (0..workers)
         .into_par_iter()
         .with_max_len(1)
-        .map(|i| solver.distances_to(&points[i], &points[i + 1..]))
+        .map(|_| {
+            let mut done = Vec::new();
+            loop {
+                let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                let Some(&i) = order.get(k) else {
+                    return Ok(done);
+                };
+                let targets: Vec<SurfacePoint> =
+                    row_targets[i].iter().map(|&j| points[j]).collect();
+                // Slack: the bound is a sum of rounded lengths.
+                let limit = radius[i] * (1.0 + 1e-9) + 1e-9;
+                let d = solver.multi_distances_within(
+                    std::slice::from_ref(&points[i]),
+                    &targets,
+                    limit,
+                )?;
+                done.push((i, d));
+            }
+        })
         .collect();
-    let rows = rows?;
-    let n = points.len();
     let mut m = vec![vec![0.0; n]; n];
-    for (i, row) in rows.iter().enumerate() {
-        for (k, &d) in row.iter().enumerate() {
-            let j = i + 1 + k;
+    for (i, row) in results?.into_iter().flatten() {
+        for (&j, &d) in row_targets[i].iter().zip(&row) {
             m[i][j] = d;
             m[j][i] = d;
         }

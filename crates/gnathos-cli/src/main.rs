@@ -36,6 +36,16 @@ enum Command {
     Synth(cmd::synth::Args),
     /// Run the whole method on the built-in synthetic data set and write a report.
     Demo(cmd::demo::Args),
+    /// Distances between two surfaces both ways: statistics, Hausdorff, colour map, CSV.
+    Compare(cmd::compare::Args),
+    /// Scale a mandible to another's size: uniform, growth, similarity, affine or TPS.
+    Scale(cmd::scale::Args),
+    /// Register a mandible onto another: Kabsch, the paper's chin-axis protocol, or ICP.
+    Register(cmd::register::Args),
+    /// Apply a saved transform to companion meshes (airway, trachea…); export a GLB scene.
+    Apply(cmd::apply::Args),
+    /// Scale, register and compare every ordered pair of a study with every method (Table 2).
+    Validate(cmd::validate::Args),
 }
 
 fn main() {
@@ -46,6 +56,11 @@ fn main() {
         Command::Geodesic(a) => cmd::geodesic::run(a),
         Command::Synth(a) => cmd::synth::run(a),
         Command::Demo(a) => cmd::demo::run(a),
+        Command::Compare(a) => cmd::compare::run(a),
+        Command::Scale(a) => cmd::scale::run(a),
+        Command::Register(a) => cmd::register::run(a),
+        Command::Apply(a) => cmd::apply::run(a),
+        Command::Validate(a) => cmd::validate::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

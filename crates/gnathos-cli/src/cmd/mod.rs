@@ -5,3 +5,8 @@ pub mod demo;
 pub mod geodesic;
 pub mod inspect;
 pub mod synth;
+pub mod apply;
+pub mod compare;
+pub mod register;
+pub mod scale;
+pub mod validate;

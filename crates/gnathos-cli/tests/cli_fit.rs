@@ -1,0 +1,657 @@
+//! End-to-end tests of `gnathos compare | scale | register | apply | validate`, running the built
+//! binary. Truth is analytic (concentric spheres), or a known transform applied in the test
+//! (the binary must recover it). Tolerances are stated in mm next to each check.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use gnathos_mesh::nalgebra::{Matrix3, Point3, Rotation3, Vector3};
+use gnathos_mesh::TriMesh;
+use serde_json::Value;
+
+fn gnathos(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_gnathos"))
+        .args(args)
+        .output()
+        .expect("run gnathos");
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn ok_json(args: &[&str]) -> Value {
+    let (ok, out, err) = gnathos(args);
+    assert!(ok, "gnathos {args:?} failed:\n{err}");
+    serde_json::from_str(&out).unwrap_or_else(|e| panic!("not JSON ({e}):\n{out}"))
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().expect("utf-8 path")
+}
+
+/// Icosphere of radius `r` about `c`, `levels` subdivisions (outward CCW winding).
+fn icosphere(r: f64, c: Point3<f64>, levels: u32) -> TriMesh {
+    let t = (1.0 + 5f64.sqrt()) / 2.0;
+    let mut v: Vec<Vector3<f64>> = [
+        [-1.0, t, 0.0],
+        [1.0, t, 0.0],
+        [-1.0, -t, 0.0],
+        [1.0, -t, 0.0],
+        [0.0, -1.0, t],
+        [0.0, 1.0, t],
+        [0.0, -1.0, -t],
+        [0.0, 1.0, -t],
+        [t, 0.0, -1.0],
+        [t, 0.0, 1.0],
+        [-t, 0.0, -1.0],
+        [-t, 0.0, 1.0],
+    ]
+    .iter()
+    .map(|a| Vector3::new(a[0], a[1], a[2]).normalize())
+    .collect();
+    let mut f: Vec<[u32; 3]> = vec![
+        [0, 11, 5],
+        [0, 5, 1],
+        [0, 1, 7],
+        [0, 7, 10],
+        [0, 10, 11],
+        [1, 5, 9],
+        [5, 11, 4],
+        [11, 10, 2],
+        [10, 7, 6],
+        [7, 1, 8],
+        [3, 9, 4],
+        [3, 4, 2],
+        [3, 2, 6],
+        [3, 6, 8],
+        [3, 8, 9],
+        [4, 9, 5],
+        [2, 4, 11],
+        [6, 2, 10],
+        [8, 6, 7],
+        [9, 8, 1],
+    ];
+    for _ in 0..levels {
+        let mut mid = std::collections::HashMap::new();
+        let mut nf = Vec::with_capacity(f.len() * 4);
+        let mut m = |a: u32, b: u32, v: &mut Vec<Vector3<f64>>| {
+            *mid.entry((a.min(b), a.max(b))).or_insert_with(|| {
+                v.push(((v[a as usize] + v[b as usize]) / 2.0).normalize());
+                v.len() as u32 - 1
+            })
+        };
+        for [a, b, c] in f {
+            let ab = m(a, b, &mut v);
+            let bc = m(b, c, &mut v);
+            let ca = m(c, a, &mut v);
+            nf.extend([[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
+        }
+        f = nf;
+    }
+    let pts = v.iter().map(|u| c + u * r).collect();
+    TriMesh::new(pts, f).expect("icosphere")
+}
+
+/// A smooth, asymmetric closed surface (a bent ellipsoid) so landmark fits are well posed.
+fn blob() -> TriMesh {
+    let mut m = icosphere(1.0, Point3::origin(), 3);
+    m.map_positions(|p| {
+        Point3::new(
+            30.0 * p.x + 4.0 * p.z * p.z,
+            40.0 * p.y,
+            25.0 * p.z + 3.0 * p.x,
+        )
+    })
+    .expect("blob");
+    m
+}
+
+const IDS: [(&str, [f64; 3]); 9] = [
+    ("1", [0.1, -0.2, -1.0]),
+    ("2", [0.0, 0.6, -0.8]),
+    ("3", [0.2, 1.0, 0.1]),
+    ("7L", [1.0, 0.1, 0.2]),
+    ("7R", [-1.0, 0.2, -0.1]),
+    ("13L", [0.7, 0.2, 0.7]),
+    ("13R", [-0.6, -0.3, 0.7]),
+    ("4L", [0.3, -0.9, 0.3]),
+    ("4R", [-0.4, -0.8, -0.4]),
+];
+
+/// Landmark vertex indices on the icosphere-based blob: the vertex nearest each direction.
+fn landmark_vertices(levels: u32) -> Vec<(&'static str, u32)> {
+    let unit = icosphere(1.0, Point3::origin(), levels);
+    IDS.iter()
+        .map(|(id, d)| {
+            let d = Vector3::new(d[0], d[1], d[2]).normalize();
+            let (i, _) = unit
+                .positions()
+                .iter()
+                .enumerate()
+                .map(|(i, p)| (i, (p.coords - d).norm()))
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .expect("vertices");
+            (*id, i as u32)
+        })
+        .collect()
+}
+
+fn write_landmarks(path: &Path, mesh: &TriMesh, verts: &[(&str, u32)]) {
+    let marks: Vec<Value> = verts
+        .iter()
+        .map(|(id, v)| {
+            let p = mesh.position(*v);
+            serde_json::json!({"id": id, "position": [p.x, p.y, p.z]})
+        })
+        .collect();
+    let j = serde_json::json!({"format": "gnathos-landmarks", "frame": "RAS", "units": "mm", "landmarks": marks});
+    std::fs::write(path, serde_json::to_string_pretty(&j).expect("json")).expect("write");
+}
+
+fn write_mesh(path: &Path, mesh: &TriMesh) {
+    gnathos_io::write_mesh(path, mesh, &gnathos_io::WriteOptions::default()).expect("write mesh");
+}
+
+fn read_mesh(path: &Path) -> TriMesh {
+    gnathos_io::read_mesh(path).expect("read mesh").mesh
+}
+
+fn max_vertex_gap(a: &TriMesh, b: &TriMesh) -> f64 {
+    assert_eq!(a.vertex_count(), b.vertex_count());
+    a.positions()
+        .iter()
+        .zip(b.positions())
+        .map(|(p, q)| (p - q).norm())
+        .fold(0.0, f64::max)
+}
+
+fn moved(mesh: &TriMesh, f: impl Fn(Point3<f64>) -> Point3<f64>) -> TriMesh {
+    let mut m = mesh.clone();
+    m.map_positions(f).expect("map");
+    m
+}
+
+fn known_rotation() -> Rotation3<f64> {
+    Rotation3::from_axis_angle(
+        &gnathos_mesh::nalgebra::Unit::new_normalize(Vector3::new(0.3, -0.5, 0.8)),
+        0.7,
+    )
+}
+
+#[test]
+fn compare_of_a_mesh_with_itself_is_all_zeros() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let a = dir.path().join("a.ply");
+    write_mesh(&a, &blob());
+    let j = ok_json(&["compare", s(&a), s(&a), "--json"]);
+    for side in ["a_to_b", "b_to_a"] {
+        for key in [
+            "mean",
+            "sd",
+            "rms",
+            "max",
+            "p50",
+            "p90",
+            "p95",
+            "area_weighted_mean",
+        ] {
+            let v = j[side][key].as_f64().expect(key);
+            // A vertex is its own closest point: 0 up to rounding (1e-9 mm).
+            assert!(v.abs() < 1e-9, "{side}.{key} = {v}");
+        }
+        assert_eq!(j[side]["within_tolerance"].as_f64(), Some(100.0));
+    }
+    assert!(j["hausdorff"].as_f64().expect("hausdorff") < 1e-9);
+}
+
+#[test]
+fn compare_of_concentric_spheres_one_millimetre_apart() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let c = Point3::new(5.0, -3.0, 2.0);
+    let levels = 4;
+    let (a, b) = (dir.path().join("r10.ply"), dir.path().join("r11.ply"));
+    write_mesh(&a, &icosphere(10.0, c, levels));
+    write_mesh(&b, &icosphere(11.0, c, levels));
+    let colored = dir.path().join("map.ply");
+    let csv = dir.path().join("d.csv");
+    let j = ok_json(&[
+        "compare",
+        s(&a),
+        s(&b),
+        "--json",
+        "--tolerance",
+        "1.05",
+        "--colored",
+        s(&colored),
+        "--csv",
+        s(&csv),
+    ]);
+    // Faceting: a flat triangle of a radius-R icosphere lies at most R(1 − cos θ) inside the
+    // sphere, θ = angle from a face's vertices to its centre (< 0.045 rad at 4 levels, one
+    // edge spans ≈ 1.107/16 rad): 11 · (1 − cos 0.045) ≈ 0.011 mm. Tolerance 0.02 mm.
+    let tol = 0.02;
+    let ab = &j["a_to_b"];
+    let ba = &j["b_to_a"];
+    for (name, d) in [("a_to_b", ab), ("b_to_a", ba)] {
+        let mean = d["mean"].as_f64().expect("mean");
+        assert!((mean - 1.0).abs() < tol, "{name} mean {mean}");
+        assert!((d["rms"].as_f64().expect("rms") - 1.0).abs() < tol);
+        assert!((d["max"].as_f64().expect("max") - 1.0).abs() < tol);
+        assert!(d["sd"].as_f64().expect("sd") < tol);
+        assert_eq!(d["within_tolerance"].as_f64(), Some(100.0));
+    }
+    // Sign: the small sphere is inside the large one (negative), the large outside (positive).
+    assert!((ab["signed_mean"].as_f64().expect("s") + 1.0).abs() < tol);
+    assert!((ba["signed_mean"].as_f64().expect("s") - 1.0).abs() < tol);
+    assert!((j["hausdorff"].as_f64().expect("h") - 1.0).abs() < tol);
+    // Outputs: coloured PLY with the distance scalar, colour bar, CSV.
+    let m = read_mesh(&colored);
+    let dist = m.scalar("distance").expect("distance scalar");
+    assert!(dist.iter().all(|d| (d + 1.0).abs() < tol));
+    assert!(m.colors().is_some());
+    let bar = std::fs::read_to_string(dir.path().join("map.colorbar.svg")).expect("colour bar");
+    assert!(bar.contains("<svg"));
+    let text = std::fs::read_to_string(&csv).expect("csv");
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("vertex,x,y,z,distance"));
+    let rows: Vec<&str> = lines.collect();
+    assert_eq!(rows.len(), m.vertex_count());
+    for row in rows.iter().take(50) {
+        let f: Vec<f64> = row.split(',').map(|x| x.parse().expect("number")).collect();
+        let r = ((f[1] - c.x).powi(2) + (f[2] - c.y).powi(2) + (f[3] - c.z).powi(2)).sqrt();
+        assert!(
+            (r - 10.0).abs() < 1e-9,
+            "CSV vertex not on the radius-10 sphere"
+        );
+        assert!((f[4] + 1.0).abs() < tol);
+    }
+    // Unsigned and a .glb map.
+    let glb = dir.path().join("map.glb");
+    let j = ok_json(&[
+        "compare",
+        s(&a),
+        s(&b),
+        "--json",
+        "--unsigned",
+        "--colored",
+        s(&glb),
+    ]);
+    assert!((j["a_to_b"]["signed_mean"].as_f64().expect("s") - 1.0).abs() < tol);
+    assert_eq!(&std::fs::read(&glb).expect("glb")[..4], b"glTF");
+}
+
+#[test]
+fn scale_recovers_a_known_similarity_and_uniform_factor() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let src = blob();
+    let verts = landmark_vertices(3);
+    let (sm, sl) = (dir.path().join("src.ply"), dir.path().join("src.json"));
+    write_mesh(&sm, &src);
+    write_landmarks(&sl, &src, &verts);
+    // Target: the source under a known similarity x -> 1.2 R x + t.
+    let r = known_rotation();
+    let t = Vector3::new(12.0, -7.0, 30.0);
+    let sim = |p: Point3<f64>| Point3::from(r * p.coords * 1.2 + t);
+    let tgt = moved(&src, sim);
+    let (tm, tl) = (dir.path().join("tgt.ply"), dir.path().join("tgt.json"));
+    write_mesh(&tm, &tgt);
+    write_landmarks(&tl, &tgt, &verts);
+    let out = dir.path().join("out.ply");
+    let tf = dir.path().join("t.json");
+    for method in ["similarity", "affine", "tps"] {
+        let j = ok_json(&[
+            "scale",
+            s(&sm),
+            "--source-landmarks",
+            s(&sl),
+            "--method",
+            method,
+            "--target-landmarks",
+            s(&tl),
+            "-o",
+            s(&out),
+            "--transform",
+            s(&tf),
+            "--json",
+        ]);
+        // Exact landmarks under an exact similarity: every fit is that similarity (TPS: its
+        // affine part, zero bending), so every vertex lands on the target's (1e-6 mm).
+        let gap = max_vertex_gap(&read_mesh(&out), &tgt);
+        assert!(gap < 1e-6, "{method}: vertex gap {gap} mm");
+        assert!(j["landmark_rms"].as_f64().expect("rms") < 1e-6);
+        if method == "similarity" {
+            assert!((j["scale"].as_f64().expect("scale") - 1.2).abs() < 1e-9);
+            let m = &j["transform"]["matrix"];
+            let rs = r.matrix() * 1.2;
+            for i in 0..3 {
+                for k in 0..3 {
+                    assert!((m[i][k].as_f64().expect("m") - rs[(i, k)]).abs() < 1e-9);
+                }
+                assert!((m[i][3].as_f64().expect("m") - t[i]).abs() < 1e-7);
+            }
+        }
+    }
+    // Uniform with geodesic reference lengths measured on both meshes: geodesics scale with
+    // the similarity, so the factor is 1.2 (exact geodesics, 1e-6), applied about the source
+    // landmark centroid with the source pose kept.
+    let j = ok_json(&[
+        "scale",
+        s(&sm),
+        "--source-landmarks",
+        s(&sl),
+        "--method",
+        "uniform",
+        "--target-landmarks",
+        s(&tl),
+        "--target-mesh",
+        s(&tm),
+        "-o",
+        s(&out),
+        "--json",
+    ]);
+    let f = j["scale"].as_f64().expect("scale");
+    assert!((f - 1.2).abs() < 1e-6, "uniform factor {f}");
+    let r0 = j["source_reference"].as_f64().expect("r0");
+    let r1 = j["target_reference"].as_f64().expect("r1");
+    assert!((r1 / r0 - 1.2).abs() < 1e-6);
+    let c: Vector3<f64> = verts
+        .iter()
+        .map(|(_, v)| src.position(*v).coords)
+        .sum::<Vector3<f64>>()
+        / verts.len() as f64;
+    let expect = moved(&src, |p| Point3::from(c + (p.coords - c) * f));
+    assert!(max_vertex_gap(&read_mesh(&out), &expect) < 1e-9);
+    // Uniform with a given length: factor = L / R_source.
+    let j = ok_json(&[
+        "scale",
+        s(&sm),
+        "--source-landmarks",
+        s(&sl),
+        "--method",
+        "uniform",
+        "--reference-length",
+        &format!("{}", 2.0 * r0),
+        "-o",
+        s(&out),
+        "--json",
+    ]);
+    assert!((j["scale"].as_f64().expect("scale") - 2.0).abs() < 1e-12);
+    // Growth: equal factors along both directions on a similarity target → the map is a
+    // uniform 1.2 scaling about the centroid (growth keeps the pose).
+    let j = ok_json(&[
+        "scale",
+        s(&sm),
+        "--source-landmarks",
+        s(&sl),
+        "--method",
+        "growth",
+        "--target-landmarks",
+        s(&tl),
+        "-o",
+        s(&out),
+        "--json",
+    ]);
+    let g = &j["growth"]["factors"];
+    for k in 0..3 {
+        assert!((g[k].as_f64().expect("factor") - 1.2).abs() < 1e-9);
+    }
+    let expect = moved(&src, |p| Point3::from(c + (p.coords - c) * 1.2));
+    assert!(max_vertex_gap(&read_mesh(&out), &expect) < 1e-9);
+    // Missing input is an error (exit 1) with a message naming what to give.
+    let (ok, _, err) = gnathos(&[
+        "scale",
+        s(&sm),
+        "--source-landmarks",
+        s(&sl),
+        "--method",
+        "uniform",
+        "-o",
+        s(&out),
+    ]);
+    assert!(!ok && err.contains("--reference-length"), "{err}");
+}
+
+#[test]
+fn register_recovers_a_known_rigid_motion() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let src = blob();
+    let verts = landmark_vertices(3);
+    let (sm, sl) = (dir.path().join("src.ply"), dir.path().join("src.json"));
+    write_mesh(&sm, &src);
+    write_landmarks(&sl, &src, &verts);
+    let r = known_rotation();
+    let t = Vector3::new(-20.0, 5.0, 14.0);
+    let tgt = moved(&src, |p| Point3::from(r * p.coords + t));
+    let (tm, tl) = (dir.path().join("tgt.ply"), dir.path().join("tgt.json"));
+    write_mesh(&tm, &tgt);
+    write_landmarks(&tl, &tgt, &verts);
+    let out = dir.path().join("out.ply");
+    for (method, extra) in [
+        ("kabsch", vec!["--landmarks", "1,2,3,7L,7R"]),
+        ("chin-axis", vec![]),
+        ("icp", vec!["--target-mesh", s(&tm)]),
+    ] {
+        let mut a = vec![
+            "register",
+            s(&sm),
+            "--source-landmarks",
+            s(&sl),
+            "--target-landmarks",
+            s(&tl),
+            "--method",
+            method,
+            "-o",
+            s(&out),
+            "--json",
+        ];
+        a.extend(extra);
+        let j = ok_json(&a);
+        let gap = max_vertex_gap(&read_mesh(&out), &tgt);
+        // Exact correspondences: the motion is recovered to rounding (1e-6 mm).
+        assert!(gap < 1e-6, "{method}: vertex gap {gap}");
+        assert!(j["fre"]["rms"].as_f64().expect("fre") < 1e-6);
+        assert!(j["tre"]["rms"].as_f64().expect("tre") < 1e-6);
+        let tre_ids = j["tre"]["ids"].as_array().expect("ids").len();
+        let fre_ids = j["fre"]["ids"].as_array().expect("ids").len();
+        assert_eq!(fre_ids + tre_ids, IDS.len(), "{method}");
+        assert_eq!(fre_ids, 5, "{method}");
+    }
+    let (ok, _, err) = gnathos(&[
+        "register",
+        s(&sm),
+        "--source-landmarks",
+        s(&sl),
+        "--target-landmarks",
+        s(&tl),
+        "--method",
+        "icp",
+        "-o",
+        s(&out),
+    ]);
+    assert!(!ok && err.contains("--target-mesh"), "{err}");
+}
+
+fn transform_json(lin: &Matrix3<f64>, t: &Vector3<f64>, kind: &str) -> String {
+    let rows: Vec<Vec<f64>> = (0..4)
+        .map(|i| {
+            if i == 3 {
+                vec![0.0, 0.0, 0.0, 1.0]
+            } else {
+                vec![lin[(i, 0)], lin[(i, 1)], lin[(i, 2)], t[i]]
+            }
+        })
+        .collect();
+    serde_json::json!({"kind": kind, "matrix": rows}).to_string()
+}
+
+#[test]
+fn apply_round_trips_a_transform_and_writes_a_glb_scene() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let mandible = blob();
+    let airway = icosphere(8.0, Point3::new(0.0, 10.0, 40.0), 2);
+    let (mp, ap) = (
+        dir.path().join("mandible.ply"),
+        dir.path().join("airway.ply"),
+    );
+    write_mesh(&mp, &mandible);
+    write_mesh(&ap, &airway);
+    let r = *known_rotation().matrix() * 1.1;
+    let t = Vector3::new(3.0, -4.0, 5.0);
+    let fwd = dir.path().join("fwd.json");
+    std::fs::write(&fwd, transform_json(&r, &t, "similarity")).expect("write");
+    let inv_lin = r.try_inverse().expect("invertible");
+    let inv = dir.path().join("inv.json");
+    std::fs::write(
+        &inv,
+        transform_json(&inv_lin, &(-(inv_lin * t)), "similarity"),
+    )
+    .expect("write");
+    let (d1, d2) = (dir.path().join("d1"), dir.path().join("d2"));
+    let glb = dir.path().join("scene.glb");
+    let j = ok_json(&[
+        "apply",
+        s(&fwd),
+        s(&mp),
+        s(&ap),
+        "-o",
+        s(&d1),
+        "--glb-scene",
+        s(&glb),
+        "--json",
+    ]);
+    assert_eq!(j["meshes"].as_array().expect("meshes").len(), 2);
+    let m1 = read_mesh(&d1.join("airway.ply"));
+    let expect = moved(&airway, |p| Point3::from(r * p.coords + t));
+    assert!(max_vertex_gap(&m1, &expect) < 1e-9);
+    ok_json(&[
+        "apply",
+        s(&inv),
+        s(&d1.join("mandible.ply")),
+        s(&d1.join("airway.ply")),
+        "-o",
+        s(&d2),
+        "--json",
+    ]);
+    // Forward then inverse: back to the input (1e-9 mm).
+    assert!(max_vertex_gap(&read_mesh(&d2.join("mandible.ply")), &mandible) < 1e-9);
+    assert!(max_vertex_gap(&read_mesh(&d2.join("airway.ply")), &airway) < 1e-9);
+    // GLB scene: named nodes, positions in metres (0.001 × mm; float32 storage, 1e-6 m).
+    let bytes = std::fs::read(&glb).expect("glb");
+    assert_eq!(&bytes[..4], b"glTF");
+    let text = String::from_utf8_lossy(&bytes);
+    assert!(text.contains("\"mandible\"") && text.contains("\"airway\""));
+    // The reader merges the scene's nodes in order: the mandible's vertices come first.
+    let scene = read_mesh(&glb);
+    assert_eq!(
+        scene.vertex_count(),
+        mandible.vertex_count() + airway.vertex_count()
+    );
+    let expect = moved(&mandible, |p| Point3::from((r * p.coords + t) * 0.001));
+    let gap = expect
+        .positions()
+        .iter()
+        .zip(scene.positions())
+        .map(|(p, q)| (p - q).norm())
+        .fold(0.0, f64::max);
+    assert!(gap < 1e-6, "GLB gap {gap} m");
+}
+
+fn synth_class(dir: &Path) -> PathBuf {
+    let (ok, _, err) = gnathos(&[
+        "synth",
+        "--out",
+        s(dir),
+        "--specimens",
+        "2",
+        "--vertices",
+        "3000",
+        "--quiet",
+    ]);
+    assert!(ok, "synth failed: {err}");
+    dir.join("study.toml")
+}
+
+#[test]
+fn validate_on_a_tiny_synthetic_class_writes_the_tables() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let study = synth_class(&dir.path().join("class"));
+    let out = dir.path().join("val");
+    let j = ok_json(&[
+        "validate",
+        s(&study),
+        "--out",
+        s(&out),
+        "--landmarks",
+        "truth",
+        "--json",
+    ]);
+    let rows = j["rows"].as_array().expect("rows");
+    assert_eq!(rows.len(), 2 * 5, "2 ordered pairs × 5 methods");
+    let csv = std::fs::read_to_string(out.join("validation.csv")).expect("validation.csv");
+    let header: Vec<&str> = csv.lines().next().expect("header").split(',').collect();
+    for col in [
+        "source",
+        "target",
+        "method",
+        "polygons",
+        "vertices",
+        "max",
+        "mean",
+        "sd",
+        "rms",
+        "within_tolerance",
+        "fre",
+        "tre",
+        "scale_error_pct",
+    ] {
+        assert!(header.contains(&col), "validation.csv lacks {col}");
+    }
+    assert_eq!(csv.lines().count(), 1 + 10);
+    for r in rows {
+        assert!(r["error"].is_null(), "row failed: {r}");
+        let (mean, rms, max) = (
+            r["mean"].as_f64().expect("mean"),
+            r["rms"].as_f64().expect("rms"),
+            r["max"].as_f64().expect("max"),
+        );
+        // Ordering of the statistics (mean ≤ rms ≤ max) and a plausible fit (RMS < 10 mm).
+        assert!(
+            mean <= rms + 1e-12 && rms <= max + 1e-12 && rms < 10.0,
+            "{r}"
+        );
+        let w = r["within_tolerance"].as_f64().expect("within");
+        assert!((0.0..=100.0).contains(&w));
+        if r["method"] == "tps" {
+            // TPS is landmark-exact, so the chin-axis FRE after it is ~0 (1e-6 mm).
+            assert!(r["fre"].as_f64().expect("fre") < 1e-6, "{r}");
+        }
+        if r["method"] == "uniform" {
+            assert!(
+                r["scale_error_pct"].as_f64().is_some(),
+                "parameters give a true scale"
+            );
+        }
+    }
+    let summary = std::fs::read_to_string(out.join("summary.csv")).expect("summary.csv");
+    assert_eq!(summary.lines().count(), 1 + 5);
+    let sj: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).expect("json"))
+            .expect("json");
+    let best: Vec<&Value> = sj
+        .as_array()
+        .expect("array")
+        .iter()
+        .filter(|m| m["best"] == true)
+        .collect();
+    assert_eq!(best.len(), 1);
+    let min_rms = sj
+        .as_array()
+        .expect("array")
+        .iter()
+        .map(|m| m["rms"].as_f64().expect("rms"))
+        .fold(f64::INFINITY, f64::min);
+    assert_eq!(best[0]["rms"].as_f64(), Some(min_rms));
+    assert!(out.join("validation.json").exists());
+}

@@ -655,3 +655,158 @@ fn validate_on_a_tiny_synthetic_class_writes_the_tables() {
     assert_eq!(best[0]["rms"].as_f64(), Some(min_rms));
     assert!(out.join("validation.json").exists());
 }
+
+/// Closest distance from `p` to triangle `abc` (Ericson, *Real-Time Collision Detection* §5.1.5).
+fn point_triangle_distance(p: Point3<f64>, a: Point3<f64>, b: Point3<f64>, c: Point3<f64>) -> f64 {
+    let (ab, ac, ap) = (b - a, c - a, p - a);
+    let (d1, d2) = (ab.dot(&ap), ac.dot(&ap));
+    if d1 <= 0.0 && d2 <= 0.0 {
+        return (p - a).norm();
+    }
+    let bp = p - b;
+    let (d3, d4) = (ab.dot(&bp), ac.dot(&bp));
+    if d3 >= 0.0 && d4 <= d3 {
+        return (p - b).norm();
+    }
+    let vc = d1 * d4 - d3 * d2;
+    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
+        return (p - (a + ab * (d1 / (d1 - d3)))).norm();
+    }
+    let cp = p - c;
+    let (d5, d6) = (ab.dot(&cp), ac.dot(&cp));
+    if d6 >= 0.0 && d5 <= d6 {
+        return (p - c).norm();
+    }
+    let vb = d5 * d2 - d1 * d6;
+    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
+        return (p - (a + ac * (d2 / (d2 - d6)))).norm();
+    }
+    let va = d3 * d6 - d5 * d4;
+    if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
+        let w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+        return (p - (b + (c - b) * w)).norm();
+    }
+    let denom = 1.0 / (va + vb + vc);
+    let (v, w) = (vb * denom, vc * denom);
+    (p - (a + ab * v + ac * w)).norm()
+}
+
+#[test]
+fn real_jaws_register_by_correspondences_and_compare_against_brute_force() {
+    let root = PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../../shared/data/real"
+    ));
+    let jaws = root.join("PROJ2020_jaws");
+    if !jaws.exists() {
+        eprintln!(
+            "SKIP: {} not found (real meshes not available)",
+            jaws.display()
+        );
+        return;
+    }
+    let dir = tempfile::tempdir().expect("tmp");
+    // Landmarks "v1".."v22" at the dataset's hand-picked corresponding vertices (1-based ids).
+    let marks = |name: &str| -> (PathBuf, PathBuf, TriMesh) {
+        let mesh_path = jaws.join(format!("{name}.off"));
+        let mesh = read_mesh(&mesh_path);
+        let text =
+            std::fs::read_to_string(jaws.join("corres").join(format!("{name}.vts"))).expect("vts");
+        let ids: Vec<String> = (1..=22).map(|i| format!("v{i}")).collect();
+        let verts: Vec<(&str, u32)> = text
+            .split_whitespace()
+            .zip(&ids)
+            .map(|(v, id)| (id.as_str(), v.parse::<u32>().expect("vertex id") - 1))
+            .collect();
+        assert_eq!(verts.len(), 22);
+        let lp = dir.path().join(format!("{name}.json"));
+        write_landmarks(&lp, &mesh, &verts);
+        (mesh_path, lp, mesh)
+    };
+    let (am, al, _) = marks("Arago13");
+    let (sm, sl, sapien) = marks("Sapien");
+    let out = dir.path().join("arago_on_sapien.ply");
+    let j = ok_json(&[
+        "register",
+        s(&am),
+        "--source-landmarks",
+        s(&al),
+        "--target-landmarks",
+        s(&sl),
+        "--target-mesh",
+        s(&sm),
+        "--method",
+        "kabsch",
+        "-o",
+        s(&out),
+        "--json",
+    ]);
+    let fre = j["fre"]["rms"].as_f64().expect("fre");
+    // Different individuals: a rigid fit on 22 landmarks leaves a few mm (sanity: 0.5–15 mm).
+    assert!(fre > 0.5 && fre < 15.0, "FRE {fre}");
+    assert_eq!(j["fre"]["ids"].as_array().expect("ids").len(), 22);
+    let csv = dir.path().join("d.csv");
+    let c = ok_json(&[
+        "compare",
+        s(&out),
+        s(&sm),
+        "--json",
+        "--unsigned",
+        "--csv",
+        s(&csv),
+    ]);
+    let text = std::fs::read_to_string(&csv).expect("csv");
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().expect("number")).collect())
+        .collect();
+    // Brute force over every triangle of Sapien for every 25th vertex: equal to 1e-9 mm.
+    let tri: Vec<[Point3<f64>; 3]> = (0..sapien.face_count())
+        .map(|f| sapien.triangle(f))
+        .collect();
+    for r in rows.iter().step_by(25) {
+        let p = Point3::new(r[1], r[2], r[3]);
+        let brute = tri
+            .iter()
+            .map(|t| point_triangle_distance(p, t[0], t[1], t[2]))
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            (brute - r[4]).abs() < 1e-9,
+            "vertex {}: BVH {} vs brute force {brute}",
+            r[0],
+            r[4]
+        );
+    }
+    let all: Vec<f64> = rows.iter().map(|r| r[4]).collect();
+    let mean = all.iter().sum::<f64>() / all.len() as f64;
+    let max = all.iter().copied().fold(0.0, f64::max);
+    assert!((c["a_to_b"]["mean"].as_f64().expect("mean") - mean).abs() < 1e-9);
+    assert!((c["a_to_b"]["max"].as_f64().expect("max") - max).abs() < 1e-12);
+    // Similarity scaling on the same 22 landmarks contains the rigid fit as a special case
+    // (s = 1), so its least-squares landmark RMS can only be lower or equal.
+    let scaled = dir.path().join("arago_scaled.ply");
+    let sj = ok_json(&[
+        "scale",
+        s(&am),
+        "--source-landmarks",
+        s(&al),
+        "--method",
+        "similarity",
+        "--target-landmarks",
+        s(&sl),
+        "-o",
+        s(&scaled),
+        "--json",
+    ]);
+    let sim_rms = sj["landmark_rms"].as_f64().expect("rms");
+    assert!(
+        sim_rms <= fre + 1e-9,
+        "similarity RMS {sim_rms} > rigid FRE {fre}"
+    );
+    eprintln!(
+        "similarity scale {:.4}, landmark RMS {sim_rms:.3} mm",
+        sj["scale"].as_f64().unwrap_or(f64::NAN)
+    );
+    eprintln!("Arago13 -> Sapien (Kabsch on 22 correspondences): FRE {fre:.3} mm, mean {mean:.3} mm, max {max:.3} mm");
+}

@@ -810,3 +810,72 @@ fn real_jaws_register_by_correspondences_and_compare_against_brute_force() {
     );
     eprintln!("Arago13 -> Sapien (Kabsch on 22 correspondences): FRE {fre:.3} mm, mean {mean:.3} mm, max {max:.3} mm");
 }
+
+#[test]
+fn validate_recovers_the_true_size_ratio_of_a_scaled_copy() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let class = dir.path().join("class");
+    synth_class(&class);
+    // S1 and an exact copy of it scaled by 1.25 about the origin (size 1.25 in its parameters).
+    let mesh = read_mesh(&class.join("meshes/S1.ply"));
+    let big = moved(&mesh, |p| Point3::from(p.coords * 1.25));
+    write_mesh(&class.join("meshes/Big.ply"), &big);
+    let truth: Value = serde_json::from_str(
+        &std::fs::read_to_string(class.join("landmarks/S1.truth.json")).expect("truth"),
+    )
+    .expect("json");
+    let mut scaled = truth.clone();
+    for l in scaled["landmarks"].as_array_mut().expect("landmarks") {
+        if let Some(p) = l["position"].as_array_mut() {
+            for x in p.iter_mut() {
+                *x = (x.as_f64().expect("coordinate") * 1.25).into();
+            }
+        }
+    }
+    std::fs::write(class.join("landmarks/Big.truth.json"), scaled.to_string()).expect("write");
+    let mut params: Value = serde_json::from_str(
+        &std::fs::read_to_string(class.join("params/S1.json")).expect("params"),
+    )
+    .expect("json");
+    let size = params["size"].as_f64().expect("size");
+    params["size"] = (size * 1.25).into();
+    std::fs::write(class.join("params/Big.json"), params.to_string()).expect("write");
+    let spec = |id: &str| {
+        format!(
+            "[[specimens]]\nid = \"{id}\"\nmesh = \"meshes/{id}.ply\"\ntruth = \"landmarks/{id}.truth.json\"\nparameters = \"params/{id}.json\"\n\n  [[specimens.observations]]\n  observer = \"O1\"\n  session = 1\n  landmarks = \"landmarks/{id}.truth.json\"\n\n"
+        )
+    };
+    let toml = format!(
+        "name = \"scaled copy\"\nscheme = \"paper31\"\nunits = \"mm\"\nframe = \"RAS\"\n\n{}{}",
+        spec("S1"),
+        spec("Big")
+    );
+    let study = class.join("copy.toml");
+    std::fs::write(&study, toml).expect("write");
+    let out = dir.path().join("val");
+    let j = ok_json(&[
+        "validate",
+        s(&study),
+        "--out",
+        s(&out),
+        "--methods",
+        "uniform,similarity,tps",
+        "--json",
+    ]);
+    let rows = j["rows"].as_array().expect("rows");
+    assert_eq!(rows.len(), 2 * 3);
+    for r in rows {
+        assert!(r["error"].is_null(), "{r}");
+        // Geodesics and landmarks scale exactly: the recovered factor is 1.25 or 0.8 (1e-6 %),
+        // and the scaled, registered copy lies on the target (1e-6 mm).
+        if r["method"] != "tps" {
+            let e = r["scale_error_pct"].as_f64().expect("scale error");
+            assert!(e.abs() < 1e-6, "scale error {e} %: {r}");
+            let want = if r["source"] == "S1" { 1.25 } else { 0.8 };
+            assert!((r["true_scale"].as_f64().expect("true") - want).abs() < 1e-12);
+        }
+        assert!(r["rms"].as_f64().expect("rms") < 1e-6, "{r}");
+        assert!(r["fre"].as_f64().expect("fre") < 1e-6, "{r}");
+        assert_eq!(r["within_tolerance"].as_f64(), Some(100.0));
+    }
+}

@@ -84,6 +84,18 @@ pub(crate) struct Geometry {
     /// Saddle (angle sum > 2π), boundary or non-manifold vertices: geodesics may pass.
     pub pseudo: Vec<bool>,
     pub vertex_count: usize,
+    /// Angle at corner `3f + j`.
+    pub corner_angle: Vec<f64>,
+    /// Angular position, in the fan of corner `3f + j`'s vertex, of the direction to
+    /// corner `(j + 1) % 3` (angles grow counter-clockwise around the vertex).
+    pub corner_start: Vec<f64>,
+    /// Total angle around each vertex.
+    pub total_angle: Vec<f64>,
+    /// Interior saddle vertices whose fan is a closed, consistently oriented disk: their
+    /// pseudo-source windows are restricted to the cone of directions a geodesic may
+    /// leave them in (angles ≥ π on both sides of the path; Mitchell, Mount and
+    /// Papadimitriou 1987).
+    pub cone_ok: Vec<bool>,
 }
 
 impl Geometry {
@@ -95,6 +107,7 @@ impl Geometry {
         let mut side_len = vec![0.0; 3 * nf];
         let mut side_c = vec![[0.0; 2]; 3 * nf];
         let mut angle = vec![0.0f64; nv];
+        let mut corner_angle = vec![0.0f64; 3 * nf];
         for (f, fv) in faces.iter().enumerate() {
             for k in 0..3 {
                 let a = pos[fv[k] as usize];
@@ -113,6 +126,7 @@ impl Geometry {
                 let ang = ab.cross(&ac).norm().atan2(ab.dot(&ac));
                 if ang.is_finite() {
                     angle[fv[k] as usize] += ang;
+                    corner_angle[3 * f + k] = ang;
                 }
             }
         }
@@ -152,7 +166,7 @@ impl Geometry {
                 adj_start.push(adj.len() as u32);
             }
         }
-        Self {
+        let mut geo = Self {
             faces,
             side_len,
             side_c,
@@ -160,6 +174,74 @@ impl Geometry {
             adj,
             pseudo,
             vertex_count: nv,
+            corner_start: vec![f64::NAN; 3 * nf],
+            corner_angle,
+            total_angle: angle,
+            cone_ok: vec![false; nv],
+        };
+        geo.build_fans(mesh);
+        geo
+    }
+
+    /// Walks the fan of every interior saddle vertex counter-clockwise, setting
+    /// `corner_start` and `cone_ok`.
+    fn build_fans(&mut self, mesh: &TriMesh) {
+        let topo = mesh.topology();
+        let two_pi = 2.0 * std::f64::consts::PI;
+        let boundary = {
+            let mut b = vec![false; self.vertex_count];
+            for (e, ev) in topo.edges().iter().enumerate() {
+                if topo.edge_faces(e as u32).len() != 2 {
+                    b[ev[0] as usize] = true;
+                    b[ev[1] as usize] = true;
+                }
+            }
+            for &v in topo.non_manifold_vertices() {
+                b[v as usize] = true;
+            }
+            b
+        };
+        for v in 0..self.vertex_count {
+            if !self.pseudo[v] || boundary[v] || !(self.total_angle[v] > two_pi) {
+                continue;
+            }
+            let vf = topo.vertex_faces(v as u32);
+            let Some(&f0) = vf.first() else { continue };
+            let mut f = f0;
+            let mut s = 0.0;
+            let mut count = 0;
+            let ok = loop {
+                let fv = self.faces[f as usize];
+                let Some(j) = (0..3).find(|&j| fv[j] as usize == v) else {
+                    break false;
+                };
+                let c = 3 * f as usize + j;
+                if !self.corner_start[c].is_nan() {
+                    break false;
+                }
+                self.corner_start[c] = s;
+                s += self.corner_angle[c];
+                count += 1;
+                // Next face counter-clockwise: across the side from corner j + 2 to j.
+                let b = fv[(j + 2) % 3];
+                let nb = self.neighbours(f, (j + 2) % 3);
+                if nb.len() != 1 {
+                    break false;
+                }
+                let g = nb[0].face;
+                let gv = self.faces[g as usize];
+                let Some(jg) = (0..3).find(|&jg| gv[jg] as usize == v) else {
+                    break false;
+                };
+                if gv[(jg + 1) % 3] != b {
+                    break false;
+                }
+                if g == f0 {
+                    break count == vf.len();
+                }
+                f = g;
+            };
+            self.cone_ok[v] = ok && (s - self.total_angle[v]).abs() <= 1e-9 * s;
         }
     }
 
@@ -300,6 +382,9 @@ pub(crate) struct Source {
 pub(crate) struct Workspace {
     pub dist: Vec<f64>,
     pub pred: Vec<Origin>,
+    /// Angular position (see [`Geometry::corner_start`]) of the direction back along the
+    /// path that set `dist`, for `cone_ok` vertices; NaN when unknown (emit everywhere).
+    back_dir: Vec<f64>,
     emitted: Vec<f64>,
     heap: BinaryHeap<Item>,
     pub windows: Vec<Window>,
@@ -326,6 +411,8 @@ impl Workspace {
         self.dist.resize(nv, f64::INFINITY);
         self.emitted.clear();
         self.emitted.resize(nv, f64::INFINITY);
+        self.back_dir.clear();
+        self.back_dir.resize(nv, f64::NAN);
         self.pred.clear();
         if record {
             self.pred.resize(nv, Origin::None);
@@ -381,9 +468,21 @@ impl Workspace {
         }
     }
 
-    fn relax(&mut self, geo: &Geometry, v: u32, d: f64, origin: Origin) {
+    /// Lowers the distance of `v` to `d` (a real path length arriving from the angular
+    /// position `back` in `v`'s fan, computed only when needed).
+    fn relax(
+        &mut self,
+        geo: &Geometry,
+        v: u32,
+        d: f64,
+        origin: Origin,
+        back: impl FnOnce() -> f64,
+    ) {
         let slot = &mut self.dist[v as usize];
         if d < *slot {
+            if geo.cone_ok[v as usize] {
+                self.back_dir[v as usize] = back();
+            }
             *slot = d;
             if self.record {
                 self.pred[v as usize] = origin;
@@ -594,22 +693,73 @@ impl Workspace {
         }
     }
 
-    /// Windows from a pseudo-source (or source) vertex `v` at distance `sigma`.
-    fn emit_vertex(&mut self, geo: &Geometry, mesh: &TriMesh, v: u32, sigma: f64, origin: Origin) {
+    /// Windows from a pseudo-source (or source) vertex `v` at distance `sigma`. Unless
+    /// `everywhere`, windows of a `cone_ok` vertex cover only the directions whose angle
+    /// to the path that reached `v` is at least π on both sides (slightly widened).
+    fn emit_vertex(
+        &mut self,
+        geo: &Geometry,
+        mesh: &TriMesh,
+        v: u32,
+        sigma: f64,
+        origin: Origin,
+        everywhere: bool,
+    ) {
+        use std::f64::consts::PI;
+        const WIDEN: f64 = 1e-6;
         let topo = mesh.topology();
         let pos = mesh.positions();
+        let total = geo.total_angle[v as usize];
+        let back = self.back_dir[v as usize];
+        let cone = if !everywhere && geo.cone_ok[v as usize] && back.is_finite() {
+            let len = total - 2.0 * PI + 2.0 * WIDEN;
+            (len < total).then(|| ((back + PI - WIDEN).rem_euclid(total), len))
+        } else {
+            None
+        };
         for &f in topo.vertex_faces(v) {
             let fv = geo.faces[f as usize];
             let Some(j) = (0..3).find(|&j| fv[j] == v) else {
                 continue;
             };
             let side = (j + 1) % 3;
-            for &u in &[fv[(j + 1) % 3], fv[(j + 2) % 3]] {
+            let (ja, jb) = ((j + 1) % 3, (j + 2) % 3);
+            for (ju, at_end) in [(ja, true), (jb, false)] {
+                let u = fv[ju];
                 let d = sigma + (pos[u as usize] - pos[v as usize]).norm();
-                self.relax(geo, u, d, origin);
+                let c = 3 * f as usize + ju;
+                let back = || geo.corner_start[c] + if at_end { geo.corner_angle[c] } else { 0.0 };
+                self.relax(geo, u, d, origin, back);
             }
-            let [cx, cy] = geo.side_c[3 * f as usize + side];
-            self.emit_across(geo, f, side, fv[side], (0.0, 1.0), (cx, -cy), sigma, origin);
+            let i = 3 * f as usize + side;
+            let [cx, cy] = geo.side_c[i];
+            let Some((c0, len)) = cone else {
+                self.emit_across(geo, f, side, fv[side], (0.0, 1.0), (cx, -cy), sigma, origin);
+                continue;
+            };
+            let start = geo.corner_start[3 * f as usize + j];
+            let alpha = geo.corner_angle[3 * f as usize + j];
+            let l = geo.side_len[i];
+            for shift in [-total, 0.0, total] {
+                let lo = (c0 + shift).max(start);
+                let hi = (c0 + shift + len).min(start + alpha);
+                if !(hi > lo) {
+                    continue;
+                }
+                let mu0 = if lo <= start {
+                    0.0
+                } else {
+                    ray_to_base(cx, cy, l, lo - start)
+                };
+                let mu1 = if hi >= start + alpha {
+                    1.0
+                } else {
+                    ray_to_base(cx, cy, l, hi - start)
+                };
+                if mu1 > mu0 {
+                    self.emit_across(geo, f, side, fv[side], (mu0, mu1), (cx, -cy), sigma, origin);
+                }
+            }
         }
     }
 
@@ -619,9 +769,9 @@ impl Workspace {
         for (si, s) in sources.iter().enumerate() {
             let origin = Origin::Source(si as u32);
             if let Some(v) = s.vertex {
-                self.relax(geo, v, 0.0, origin);
+                self.relax(geo, v, 0.0, origin, || f64::NAN);
                 self.emitted[v as usize] = 0.0;
-                self.emit_vertex(geo, mesh, v, 0.0, Origin::Vertex(v));
+                self.emit_vertex(geo, mesh, v, 0.0, Origin::Vertex(v), true);
                 continue;
             }
             // The source face, and the faces across any side the point lies on.
@@ -653,8 +803,16 @@ impl Workspace {
             );
             for &(f, bary) in &faces {
                 let gv = geo.faces[f as usize];
-                for &c in &gv {
-                    self.relax(geo, c, (pos[c as usize] - p).norm(), origin);
+                for jc in 0..3 {
+                    let c = gv[jc];
+                    let back = || {
+                        let pc = pos[c as usize];
+                        let ca = pos[gv[(jc + 1) % 3] as usize] - pc;
+                        let cp = p - pc;
+                        let beta = ca.cross(&cp).norm().atan2(ca.dot(&cp));
+                        geo.corner_start[3 * f as usize + jc] + beta
+                    };
+                    self.relax(geo, c, (pos[c as usize] - p).norm(), origin, back);
                 }
                 for side in 0..3 {
                     let [px, py] = geo.bary_to_frame(f, side, &bary);
@@ -730,7 +888,7 @@ impl Workspace {
                     continue;
                 }
                 self.emitted[v as usize] = d;
-                self.emit_vertex(geo, mesh, v, d, Origin::Vertex(v));
+                self.emit_vertex(geo, mesh, v, d, Origin::Vertex(v), false);
                 continue;
             }
             let idx = item.code;
@@ -786,13 +944,22 @@ impl Workspace {
         let eps = SNAP * l;
         let origin = Origin::Window(idx);
         if tc >= w.b0 - eps && tc <= w.b1 + eps {
-            let d = if tc >= w.b0 && tc <= w.b1 {
-                w.sigma + (cx - sx).hyp(cy - sy)
+            let direct = tc >= w.b0 && tc <= w.b1;
+            let (d, px, py) = if direct {
+                (w.sigma + (cx - sx).hyp(cy - sy), sx, sy)
             } else {
                 let q = tc.clamp(w.b0, w.b1);
-                w.sigma + (q - sx).hyp(sy) + (cx - q).hyp(cy)
+                (w.sigma + (q - sx).hyp(sy) + (cx - q).hyp(cy), q, 0.0)
             };
-            self.relax(geo, vc, d, origin);
+            let c = 3 * f as usize + (k + 2) % 3;
+            let back = || {
+                // Angle at C from C→A to C→P, counter-clockwise.
+                let (ax, ay) = (-cx, -cy);
+                let (qx, qy) = (px - cx, py - cy);
+                let beta = (ax * qy - ay * qx).atan2(ax * qx + ay * qy);
+                geo.corner_start[c] + beta.clamp(0.0, geo.corner_angle[c])
+            };
+            self.relax(geo, vc, d, origin, back);
         }
         let c = [cx, cy];
         // Child on A→C (side k+2 of f, which runs C→A).
@@ -917,6 +1084,28 @@ fn cut_ends(b0: &mut f64, b1: &mut f64, pieces: &Pieces) {
                 *b1 = x0;
             }
         }
+    }
+}
+
+/// Where the ray from the apex `(cx, cy)` of a side `(0,0)–(l,0)`, turned by `beta`
+/// counter-clockwise from the direction to `(0, 0)`, meets the side, as a fraction of `l`.
+fn ray_to_base(cx: f64, cy: f64, l: f64, beta: f64) -> f64 {
+    let n = cx.hyp(cy);
+    if !(n > 0.0) || !(l > 0.0) {
+        return 0.0;
+    }
+    let (ux, uy) = (-cx / n, -cy / n);
+    let (sb, cb) = beta.sin_cos();
+    let (dx, dy) = (ux * cb - uy * sb, ux * sb + uy * cb);
+    if !(dy < 0.0) {
+        return if beta > 0.0 { 1.0 } else { 0.0 };
+    }
+    let x = cx + (-cy / dy) * dx;
+    let mu = x / l;
+    if mu.is_finite() {
+        mu.clamp(0.0, 1.0)
+    } else {
+        0.0
     }
 }
 

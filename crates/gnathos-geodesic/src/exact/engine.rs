@@ -41,10 +41,9 @@
 // degenerate window is dropped instead of propagated.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-use std::cmp::Ordering;
-use std::collections::BinaryHeap;
-
 use gnathos_mesh::TriMesh;
+
+use super::queue::Queue;
 
 /// `sqrt(x² + y²)` without libm's overflow-safe (and slow) `hypot`: distances here are
 /// mesh-sized, far from overflow.
@@ -329,28 +328,9 @@ impl Window {
     }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Item {
-    key: f64,
-    /// Window arena index, or `VERTEX | v` for a pseudo-source event.
-    code: u32,
-}
+/// Queue code of a pseudo-source event: `VERTEX | v` (else a window arena index).
 const VERTEX: u32 = 1 << 31;
 const NIL: u32 = u32::MAX;
-impl Eq for Item {}
-impl PartialOrd for Item {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
-impl Ord for Item {
-    fn cmp(&self, other: &Self) -> Ordering {
-        other
-            .key
-            .total_cmp(&self.key)
-            .then(other.code.cmp(&self.code))
-    }
-}
 
 /// A query point that must be evaluated exactly (inside a face).
 #[derive(Debug, Clone)]
@@ -386,7 +366,7 @@ pub(crate) struct Workspace {
     /// path that set `dist`, for `cone_ok` vertices; NaN when unknown (emit everywhere).
     back_dir: Vec<f64>,
     emitted: Vec<f64>,
-    heap: BinaryHeap<Item>,
+    heap: Queue,
     pub windows: Vec<Window>,
     /// Window indices popped (kept), in record mode.
     pub popped: Vec<u32>,
@@ -488,10 +468,7 @@ impl Workspace {
                 self.pred[v as usize] = origin;
             }
             if geo.pseudo[v as usize] && d <= self.limit {
-                self.heap.push(Item {
-                    key: d,
-                    code: VERTEX | v,
-                });
+                self.heap.push(d, VERTEX | v);
             }
         }
     }
@@ -592,7 +569,7 @@ impl Workspace {
         self.windows.push(w);
         let idx = (self.windows.len() - 1) as u32;
         self.side_head[i] = idx;
-        self.heap.push(Item { key, code: idx });
+        self.heap.push(key, idx);
     }
 
     /// Trims `w` against the distances of its side's end vertices; false if nothing is left.
@@ -871,10 +848,10 @@ impl Workspace {
         let check_every = if n_targets <= 32 { 8 } else { 64 };
         while let Some(item) = self.heap.pop() {
             if early_exit && n_targets > 0 {
-                if pops % check_every == 0 || item.key >= bound {
+                if pops % check_every == 0 || item.key() >= bound {
                     bound = self.max_target(geo, mesh);
                 }
-                if item.key >= bound {
+                if item.key() >= bound {
                     break;
                 }
             } else if early_exit && n_targets == 0 {
@@ -884,7 +861,7 @@ impl Workspace {
             if item.code & VERTEX != 0 {
                 let v = item.code & !VERTEX;
                 let d = self.dist[v as usize];
-                if d < item.key || d >= self.emitted[v as usize] * (1.0 - 1e-14) {
+                if d < item.key() || d >= self.emitted[v as usize] * (1.0 - 1e-14) {
                     continue;
                 }
                 self.emitted[v as usize] = d;

@@ -32,6 +32,7 @@
 //! ```
 
 pub(crate) mod engine;
+mod queue;
 
 use std::cell::RefCell;
 

@@ -1,9 +1,14 @@
-//! The propagation's priority queue: a 4-ary min-heap of `(distance, code)` pairs keyed
-//! by the distance's bit pattern (non-negative `f64`s order like their bits), so a
-//! comparison is one integer compare. Ties pop the smaller code first (deterministic).
+//! The propagation's priority queue: a radix heap (Ahuja, Mehlhorn, Orlin and Tarjan
+//! 1990) over the bit patterns of the distance keys (non-negative `f64`s order like
+//! their bits). It needs monotone keys — nothing pushed below the last key popped —
+//! which window propagation satisfies up to rounding: a child window or vertex is never
+//! nearer than its parent. Keys that round below the last popped key are raised to it
+//! (they are then processed at once, which only changes the order among ties).
+//! Push is O(1); each entry moves between buckets at most 64 times, in practice once
+//! or twice, and every move is a sequential scan.
 
 /// One queued event: a window (arena index) or a pseudo-source vertex.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct Entry {
     /// Bits of the (non-negative) distance key.
     bits: u64,
@@ -18,68 +23,66 @@ impl Entry {
     }
 }
 
-/// 4-ary min-heap (shallower than a binary heap: fewer cache misses per pop).
-#[derive(Debug, Default)]
+/// Radix heap: bucket `b` holds entries whose key first differs from `last` at bit
+/// `b - 1` (bucket 0: equal to `last`).
+#[derive(Debug)]
 pub(crate) struct Queue {
-    items: Vec<Entry>,
+    buckets: Vec<Vec<Entry>>,
+    last: u64,
+    len: usize,
+}
+
+impl Default for Queue {
+    fn default() -> Self {
+        Self {
+            buckets: vec![Vec::new(); 65],
+            last: 0,
+            len: 0,
+        }
+    }
+}
+
+fn bucket(bits: u64, last: u64) -> usize {
+    (64 - (bits ^ last).leading_zeros()) as usize
 }
 
 impl Queue {
     pub fn clear(&mut self) {
-        self.items.clear();
+        for b in &mut self.buckets {
+            b.clear();
+        }
+        self.last = 0;
+        self.len = 0;
     }
 
-    /// Queues `code` at distance `key` (negative zero and negatives count as 0; the
-    /// caller never passes NaN).
+    /// Queues `code` at distance `key` (negative keys count as 0, keys below the last
+    /// popped one as that key; the caller never passes NaN).
     pub fn push(&mut self, key: f64, code: u32) {
-        let bits = if key > 0.0 { key.to_bits() } else { 0 };
-        let e = Entry { bits, code };
-        let mut i = self.items.len();
-        self.items.push(e);
-        while i > 0 {
-            let parent = (i - 1) / 4;
-            let p = self.items[parent];
-            if p <= e {
-                break;
-            }
-            self.items[i] = p;
-            i = parent;
-        }
-        self.items[i] = e;
+        let bits = if key > 0.0 { key.to_bits() } else { 0 }.max(self.last);
+        self.buckets[bucket(bits, self.last)].push(Entry { bits, code });
+        self.len += 1;
     }
 
-    /// Removes and returns the smallest entry.
+    /// Removes and returns an entry with the smallest key.
     pub fn pop(&mut self) -> Option<Entry> {
-        let last = self.items.pop()?;
-        let n = self.items.len();
-        if n == 0 {
-            return Some(last);
+        if self.len == 0 {
+            return None;
         }
-        let top = self.items[0];
-        let mut i = 0;
-        loop {
-            let first = 4 * i + 1;
-            if first >= n {
-                break;
+        if self.buckets[0].is_empty() {
+            let b = (1..65).find(|&b| !self.buckets[b].is_empty())?;
+            let items = std::mem::take(&mut self.buckets[b]);
+            let new_last = items.iter().map(|e| e.bits).min()?;
+            self.last = new_last;
+            for &e in &items {
+                self.buckets[bucket(e.bits, new_last)].push(e);
             }
-            let end = (first + 4).min(n);
-            let mut best = first;
-            let mut best_e = self.items[first];
-            for c in first + 1..end {
-                let ce = self.items[c];
-                if ce < best_e {
-                    best = c;
-                    best_e = ce;
-                }
-            }
-            if best_e >= last {
-                break;
-            }
-            self.items[i] = best_e;
-            i = best;
+            // Give the (now empty) buffer back to keep its capacity.
+            let mut items = items;
+            items.clear();
+            self.buckets[b] = items;
         }
-        self.items[i] = last;
-        Some(top)
+        self.len -= 1;
+        self.buckets[0].pop()
     }
 }
 
@@ -88,24 +91,47 @@ mod tests {
     use super::*;
 
     #[test]
-    fn pops_in_order_of_key_then_code() {
+    fn pops_in_key_order_with_monotone_pushes() {
         let mut q = Queue::default();
         let mut x: u64 = 12345;
-        let mut all = Vec::new();
-        for code in 0..2000u32 {
+        let mut rnd = move || {
             x = x
                 .wrapping_mul(6364136223846793005)
                 .wrapping_add(1442695040888963407);
-            let key = ((x >> 33) % 97) as f64 * 0.37;
-            q.push(key, code);
-            all.push((key, code));
+            (x >> 33) as f64 / (1u64 << 31) as f64
+        };
+        let mut pending: Vec<f64> = Vec::new();
+        for code in 0..500u32 {
+            let k = 10.0 * rnd();
+            q.push(k, code);
+            pending.push(k);
         }
-        q.push(-0.0, 5000);
-        all.push((0.0, 5000));
-        all.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        let popped: Vec<(f64, u32)> = std::iter::from_fn(|| q.pop())
-            .map(|e| (e.key(), e.code))
-            .collect();
-        assert_eq!(popped, all);
+        q.push(-0.0, 9999);
+        pending.push(0.0);
+        let mut last = 0.0;
+        let mut code = 500u32;
+        while let Some(e) = q.pop() {
+            // The smallest key still queued.
+            let i = pending.iter().position(|&k| k == e.key()).unwrap();
+            let min = pending.iter().copied().fold(f64::INFINITY, f64::min);
+            assert_eq!(e.key(), min);
+            assert!(e.key() >= last);
+            last = e.key();
+            pending.swap_remove(i);
+            // Monotone pushes, as in a wavefront.
+            if code < 1500 {
+                let k = last + 3.0 * rnd();
+                q.push(k, code);
+                pending.push(k);
+                code += 1;
+            }
+        }
+        assert!(pending.is_empty());
+        // A key rounding below the last popped one is raised to it.
+        q.push(last + 1.0, 1);
+        assert_eq!(q.pop().map(|e| e.key()), Some(last + 1.0));
+        q.push(last, 2);
+        assert_eq!(q.pop().map(|e| e.key()), Some(last + 1.0));
+        assert!(q.pop().is_none());
     }
 }

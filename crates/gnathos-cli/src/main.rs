@@ -7,6 +7,7 @@
 
 mod cmd;
 mod colors;
+mod figures;
 mod output;
 mod points;
 
@@ -34,6 +35,14 @@ enum Command {
     Geodesic(cmd::geodesic::Args),
     /// Write a synthetic class of mandibles with truth and simulated observer landmarks.
     Synth(cmd::synth::Args),
+    /// Pair lengths (geodesic and straight) and local ratios on one mandible.
+    Measure(cmd::measure::Args),
+    /// Mean marking of several observations of one specimen, snapped to its surface.
+    Consensus(cmd::consensus::Args),
+    /// The study: observer precision, local and global ratios, EDMA, figures.
+    Study(cmd::study::Args),
+    /// Predict every pair length from one measured reference length.
+    Predict(cmd::predict::Args),
     /// Run the whole method on the built-in synthetic data set and write a report.
     Demo(cmd::demo::Args),
     /// Distances between two surfaces both ways: statistics, Hausdorff, colour map, CSV.
@@ -55,6 +64,10 @@ fn main() {
         Command::Convert(a) => cmd::convert::run(a),
         Command::Geodesic(a) => cmd::geodesic::run(a),
         Command::Synth(a) => cmd::synth::run(a),
+        Command::Measure(a) => cmd::measure::run(a),
+        Command::Consensus(a) => cmd::consensus::run(a),
+        Command::Study(a) => cmd::study::run(a),
+        Command::Predict(a) => cmd::predict::run(a),
         Command::Demo(a) => cmd::demo::run(a),
         Command::Compare(a) => cmd::compare::run(a),
         Command::Scale(a) => cmd::scale::run(a),

@@ -175,9 +175,23 @@ pub fn measure_pairs(
         .iter()
         .filter_map(|i| report.get(i).map(|l| Point3::from(l.position)))
         .collect();
-    let geo = match method.geodesic() {
-        Some(m) if points.len() >= 2 => Some(
-            gnathos_geodesic::distance_matrix(mesh, &points, m).map_err(|source| {
+    let index = |id: &str| ids.iter().position(|x| x == id);
+    // Only the pairs the scheme asks for are solved (grouped by shared endpoint, early exit).
+    let mut wanted: Vec<(usize, usize)> = Vec::new();
+    for side in Side::BOTH {
+        for p in &all_pairs {
+            if let Some(full) = scheme.pair_ids(p, side) {
+                if let (Some(a), Some(b)) = (index(&full[0]), index(&full[1])) {
+                    if a != b && !wanted.contains(&(a, b)) && !wanted.contains(&(b, a)) {
+                        wanted.push((a, b));
+                    }
+                }
+            }
+        }
+    }
+    let geo: Option<Vec<f64>> = match method.geodesic() {
+        Some(m) if !wanted.is_empty() => Some(
+            gnathos_geodesic::pair_distances(mesh, &points, &wanted, m).map_err(|source| {
                 MeasureError::Geodesic {
                     context: context.into(),
                     method: m.as_str(),
@@ -187,12 +201,21 @@ pub fn measure_pairs(
         ),
         _ => None,
     };
-    let index = |id: &str| ids.iter().position(|x| x == id);
     let lengths = |full: &[String; 2]| -> (Option<f64>, Option<f64>) {
         match (index(&full[0]), index(&full[1])) {
             (Some(a), Some(b)) => {
                 let e = (positions[a] - positions[b]).norm();
-                let g = geo.as_ref().map(|m| 0.5 * (m[a][b] + m[b][a]));
+                let g = geo.as_ref().map(|d| {
+                    if a == b {
+                        0.0
+                    } else {
+                        let k = wanted
+                            .iter()
+                            .position(|&w| w == (a, b) || w == (b, a))
+                            .expect("every scheme pair was solved");
+                        d[k]
+                    }
+                });
                 (g, Some(e))
             }
             _ => (None, None),

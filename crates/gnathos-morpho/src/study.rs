@@ -363,6 +363,9 @@ pub struct StudyOptions {
     pub snap: SnapOptions,
     /// Side check options (`up` for meshes in arbitrary frames).
     pub sides: SideCheckOptions,
+    /// Also compute the geodesic EDMA mean form (a full landmark × landmark geodesic matrix
+    /// per specimen: the most expensive part of a study).
+    pub geodesic_edma: bool,
 }
 
 impl Default for StudyOptions {
@@ -371,6 +374,7 @@ impl Default for StudyOptions {
             method: DistanceMethod::Exact,
             snap: SnapOptions::default(),
             sides: SideCheckOptions::default(),
+            geodesic_edma: true,
         }
     }
 }
@@ -582,8 +586,10 @@ fn study_edma(
     )
     .ok()?;
     let geodesic = match options.method.geodesic() {
-        Some(_) => forms(options.method).and_then(|f| mean_form(&f, MeanFormEstimator::Mean).ok()),
-        None => None,
+        Some(_) if options.geodesic_edma => {
+            forms(options.method).and_then(|f| mean_form(&f, MeanFormEstimator::Mean).ok())
+        }
+        _ => None,
     };
     Some(StudyEdma {
         ids,

@@ -251,25 +251,29 @@ impl ClassSpec {
     /// young adult males consistent with the ranges in [`MandibleParams`] (bigonial ~ 98 ± 5,
     /// bicondylar ~ 120 ± 5, ramus height ~ 60 ± 4, gonial angle ~ 121 ± 5°).
     pub fn adult_male_16_24() -> Self {
+        // Linear dimensions of mandibles within one age/sex group are strongly correlated
+        // through overall size (allometry): the class draws a global size factor (SD 5 %) and
+        // only residual shape variation per dimension (40 % of the population SD of each
+        // measurement), so that length *ratios* vary by a few per cent, as the paper found.
         Self {
             name: "adult male 16-24".to_string(),
-            size: n(1.0, 0.0),
-            bigonial_breadth: n(98.0, 5.0),
-            bicondylar_breadth: n(120.0, 5.0),
-            body_length: n(78.0, 4.0),
-            symphysis_height: n(32.0, 2.0),
-            body_height: n(28.0, 2.0),
-            body_thickness: n(13.0, 1.0),
-            symphysis_thickness: n(15.0, 1.0),
-            ramus_height: n(60.0, 4.0),
-            ramus_breadth: n(31.0, 2.5),
-            ramus_thickness: n(7.5, 0.7),
-            gonial_angle_deg: n(121.0, 5.0),
-            chin_prominence: n(3.0, 0.8),
-            notch_depth: n(13.0, 1.5),
-            coronoid_rise: n(-2.0, 3.0),
-            condyle_length: n(19.0, 1.5),
-            condyle_width: n(9.0, 0.8),
+            size: n(1.0, 0.05),
+            bigonial_breadth: n(98.0, 2.0),
+            bicondylar_breadth: n(120.0, 2.0),
+            body_length: n(78.0, 1.6),
+            symphysis_height: n(32.0, 0.8),
+            body_height: n(28.0, 0.8),
+            body_thickness: n(13.0, 0.4),
+            symphysis_thickness: n(15.0, 0.4),
+            ramus_height: n(60.0, 1.6),
+            ramus_breadth: n(31.0, 1.0),
+            ramus_thickness: n(7.5, 0.28),
+            gonial_angle_deg: n(121.0, 2.0),
+            chin_prominence: n(3.0, 0.32),
+            notch_depth: n(13.0, 0.6),
+            coronoid_rise: n(-2.0, 1.2),
+            condyle_length: n(19.0, 0.6),
+            condyle_width: n(9.0, 0.32),
             asymmetry: n(0.0, 0.015),
             perturbation_amplitude: 0.5,
         }

@@ -1,12 +1,16 @@
 //! One module per subcommand.
 
+pub mod apply;
+pub mod compare;
+pub mod consensus;
 pub mod convert;
 pub mod demo;
 pub mod geodesic;
 pub mod inspect;
-pub mod synth;
-pub mod apply;
-pub mod compare;
+pub mod measure;
+pub mod predict;
 pub mod register;
 pub mod scale;
+pub mod study;
+pub mod synth;
 pub mod validate;

@@ -1,0 +1,121 @@
+//! `gnathos measure --mesh M --landmarks L`: pair lengths and local ratios on one mandible.
+
+use std::path::PathBuf;
+
+use anyhow::Context;
+use gnathos_morpho::measure::measure_pairs;
+use gnathos_morpho::scheme::Scheme;
+use gnathos_morpho::snap::SnapOptions;
+
+use crate::cmd::study::LengthMethod;
+use crate::output::print_json;
+
+/// Arguments of `gnathos measure`.
+#[derive(clap::Args)]
+#[command(
+    after_help = "Landmarks are snapped to the closest surface point first (a warning above 1 mm,\n\
+refused above 5 mm). Lengths are along the surface unless --method euclidean.\n\n\
+Examples:\n  gnathos measure --mesh jaw.ply --landmarks jaw.mrk.json\n  gnathos measure --mesh jaw.ply --landmarks marks.fcsv --method heat --csv > pairs.csv"
+)]
+pub struct Args {
+    /// Mandible mesh.
+    #[arg(long)]
+    pub mesh: PathBuf,
+    /// Landmark file (any format gnathos reads; the first set in the file is used).
+    #[arg(long)]
+    pub landmarks: PathBuf,
+    /// Landmark scheme: `paper31` or a scheme TOML file.
+    #[arg(long, default_value = "paper31")]
+    pub scheme: String,
+    /// How lengths are measured.
+    #[arg(long, value_enum, default_value_t = LengthMethod::Exact)]
+    pub method: LengthMethod,
+    /// Warn when a landmark is farther than this from the surface (mm).
+    #[arg(long, default_value_t = 1.0)]
+    pub warn_offset: f64,
+    /// Refuse landmarks farther than this from the surface (mm).
+    #[arg(long, default_value_t = 5.0)]
+    pub max_offset: f64,
+    /// Print JSON.
+    #[arg(long, conflicts_with = "csv")]
+    pub json: bool,
+    /// Print CSV.
+    #[arg(long)]
+    pub csv: bool,
+}
+
+/// Runs `measure`.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let scheme = Scheme::resolve(&args.scheme, std::path::Path::new("."))?;
+    let mesh = gnathos_io::read_mesh(&args.mesh)?.mesh;
+    let sets = gnathos_io::landmarks::read_landmarks(&args.landmarks)?;
+    let set = &sets
+        .first()
+        .with_context(|| format!("{}: no landmarks in the file", args.landmarks.display()))?
+        .set;
+    let snap = SnapOptions {
+        warn_mm: args.warn_offset,
+        refuse_mm: args.max_offset,
+        ..SnapOptions::default()
+    };
+    let context = args.landmarks.display().to_string();
+    let (m, report) = measure_pairs(
+        &mesh,
+        set,
+        &scheme,
+        None,
+        args.method.to_morpho(),
+        &snap,
+        &context,
+    )?;
+    for (id, d) in &report.warnings {
+        eprintln!("warning: landmark {id} is {d:.2} mm from the surface (snapped)");
+    }
+    if args.json {
+        return print_json(&m);
+    }
+    if args.csv {
+        println!("pair,side,id_a,id_b,length,geodesic,euclidean,local_ratio");
+        for p in &m.pairs {
+            let f = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
+            println!(
+                "{},{},{},{},{},{},{},{}",
+                crate::figures::pair_label(&p.pair),
+                format!("{:?}", p.side).to_lowercase(),
+                p.ids[0],
+                p.ids[1],
+                f(p.length),
+                f(p.geodesic),
+                f(p.euclidean),
+                f(p.local_ratio)
+            );
+        }
+        return Ok(());
+    }
+    println!(
+        "{} pairs, {} lengths, reference ({}, {})",
+        m.pairs.len(),
+        m.method.as_str(),
+        m.reference_pair[0],
+        m.reference_pair[1]
+    );
+    println!(
+        "{:<8} {:<6} {:>11} {:>11} {:>8}",
+        "pair", "side", "length mm", "straight", "LR"
+    );
+    for p in &m.pairs {
+        let f = |v: Option<f64>, d: usize| {
+            v.map(|x| format!("{x:.d$}"))
+                .unwrap_or_else(|| "missing".into())
+        };
+        println!(
+            "{:<8} {:<6} {:>11} {:>11} {:>8}",
+            crate::figures::pair_label(&p.pair),
+            format!("{:?}", p.side).to_lowercase(),
+            f(p.length, 3),
+            f(p.euclidean, 3),
+            f(p.local_ratio, 4)
+        );
+    }
+    Ok(())
+}

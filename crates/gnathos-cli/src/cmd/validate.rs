@@ -75,53 +75,54 @@ pub struct Args {
     pub json: bool,
 }
 
-struct Specimen {
-    id: String,
-    mesh: TriMesh,
-    landmarks: Snapped,
-    reference: Option<f64>,
-    size: Option<f64>,
+/// A specimen ready for validation: mesh, snapped landmarks, reference length, true size.
+pub(crate) struct Specimen {
+    pub(crate) id: String,
+    pub(crate) mesh: TriMesh,
+    pub(crate) landmarks: Snapped,
+    pub(crate) reference: Option<f64>,
+    pub(crate) size: Option<f64>,
 }
 
 /// One pair × method.
 #[derive(Debug, Clone, Serialize)]
 pub struct Row {
-    source: String,
-    target: String,
-    method: &'static str,
-    polygons: usize,
-    vertices: usize,
-    max: f64,
-    mean: f64,
-    sd: f64,
-    rms: f64,
-    within_tolerance: f64,
-    fre: f64,
-    tre: f64,
-    hausdorff: f64,
-    signed_mean: f64,
-    scale: Option<f64>,
-    true_scale: Option<f64>,
-    scale_error_pct: Option<f64>,
-    error: Option<String>,
+    pub(crate) source: String,
+    pub(crate) target: String,
+    pub(crate) method: &'static str,
+    pub(crate) polygons: usize,
+    pub(crate) vertices: usize,
+    pub(crate) max: f64,
+    pub(crate) mean: f64,
+    pub(crate) sd: f64,
+    pub(crate) rms: f64,
+    pub(crate) within_tolerance: f64,
+    pub(crate) fre: f64,
+    pub(crate) tre: f64,
+    pub(crate) hausdorff: f64,
+    pub(crate) signed_mean: f64,
+    pub(crate) scale: Option<f64>,
+    pub(crate) true_scale: Option<f64>,
+    pub(crate) scale_error_pct: Option<f64>,
+    pub(crate) error: Option<String>,
 }
 
 /// Mean over pairs of one method.
 #[derive(Debug, Clone, Serialize)]
 pub struct Summary {
-    method: &'static str,
-    pairs: usize,
-    failed: usize,
-    max: f64,
-    mean: f64,
-    sd: f64,
-    rms: f64,
-    within_tolerance: f64,
-    fre: f64,
-    tre: f64,
-    hausdorff: f64,
-    mean_abs_scale_error_pct: Option<f64>,
-    best: bool,
+    pub(crate) method: &'static str,
+    pub(crate) pairs: usize,
+    pub(crate) failed: usize,
+    pub(crate) max: f64,
+    pub(crate) mean: f64,
+    pub(crate) sd: f64,
+    pub(crate) rms: f64,
+    pub(crate) within_tolerance: f64,
+    pub(crate) fre: f64,
+    pub(crate) tre: f64,
+    pub(crate) hausdorff: f64,
+    pub(crate) mean_abs_scale_error_pct: Option<f64>,
+    pub(crate) best: bool,
 }
 
 fn size_of(path: &Path) -> anyhow::Result<Option<f64>> {
@@ -160,6 +161,16 @@ fn one(
     method: MethodArg,
     args: &Args,
 ) -> anyhow::Result<Row> {
+    one_full(source, target, method, args).map(|(row, _, _)| row)
+}
+
+/// Scales, registers and compares one pair; also returns the moved source and the comparison.
+pub(crate) fn one_full(
+    source: &Specimen,
+    target: &Specimen,
+    method: MethodArg,
+    args: &Args,
+) -> anyhow::Result<(Row, TriMesh, gnathos_fit::Comparison)> {
     let job = ScaleJob {
         mesh: &source.mesh,
         source: &source.landmarks,
@@ -199,7 +210,7 @@ fn one(
         (Some(s), Some(t)) if t > 0.0 => Some(100.0 * (s / t - 1.0)),
         _ => None,
     };
-    Ok(Row {
+    let row = Row {
         source: source.id.clone(),
         target: target.id.clone(),
         method: method.name(),
@@ -218,7 +229,8 @@ fn one(
         true_scale,
         scale_error_pct,
         error: None,
-    })
+    };
+    Ok((row, moved, c))
 }
 
 fn opt(v: Option<f64>) -> String {
@@ -326,7 +338,7 @@ fn summarise(rows: &[Row], methods: &[MethodArg]) -> Vec<Summary> {
     out
 }
 
-fn load_specimens(args: &Args) -> anyhow::Result<(Vec<Specimen>, [String; 2])> {
+pub(crate) fn load_specimens(args: &Args) -> anyhow::Result<(Vec<Specimen>, [String; 2])> {
     let checked = Manifest::from_file(&args.study)?;
     let pair = checked
         .manifest
@@ -396,18 +408,12 @@ struct Report<'a> {
     best: Option<&'static str>,
 }
 
-/// Runs `validate`.
-pub fn run(args: Args) -> anyhow::Result<()> {
-    let methods = parse_methods(&args.methods)?;
-    if !(args.tolerance.is_finite() && args.tolerance >= 0.0) {
-        bail!(
-            "--tolerance {}: expected a distance >= 0 in mm",
-            args.tolerance
-        );
-    }
-    let (specimens, pair) = load_specimens(&args)?;
-    std::fs::create_dir_all(&args.out)
-        .with_context(|| format!("creating {}", args.out.display()))?;
+/// Every ordered pair × method: the rows, the per-method summary and the reference pair.
+pub(crate) fn compute(
+    args: &Args,
+    methods: &[MethodArg],
+) -> anyhow::Result<(Vec<Row>, Vec<Summary>, [String; 2])> {
+    let (specimens, pair) = load_specimens(args)?;
     let n = specimens.len();
     let total = (n * (n - 1) * methods.len()) as u64;
     let bar = progress(args.quiet || args.json, total, "scale, register, compare");
@@ -417,8 +423,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             if i == j {
                 continue;
             }
-            for &m in &methods {
-                let row = one(s, t, m, &args).unwrap_or_else(|e| Row {
+            for &m in methods {
+                let row = one(s, t, m, args).unwrap_or_else(|e| Row {
                     source: s.id.clone(),
                     target: t.id.clone(),
                     method: m.name(),
@@ -444,7 +450,22 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         }
     }
     bar.finish_and_clear();
-    let summary = summarise(&rows, &methods);
+    let summary = summarise(&rows, methods);
+    Ok((rows, summary, pair))
+}
+
+/// Runs `validate`.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let methods = parse_methods(&args.methods)?;
+    if !(args.tolerance.is_finite() && args.tolerance >= 0.0) {
+        bail!(
+            "--tolerance {}: expected a distance >= 0 in mm",
+            args.tolerance
+        );
+    }
+    let (rows, summary, pair) = compute(&args, &methods)?;
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("creating {}", args.out.display()))?;
     let best = summary.iter().find(|s| s.best).map(|s| s.method);
     let report = Report {
         study: args.study.display().to_string(),
@@ -482,9 +503,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         );
     }
     println!(
-        "{} specimens, {} ordered pairs, tolerance {} mm, registration chin-axis{}",
-        n,
-        n * (n - 1),
+        "{} ordered pairs, tolerance {} mm, registration chin-axis{}",
+        rows.len() / methods.len().max(1),
         args.tolerance,
         if args.icp { " + ICP" } else { "" }
     );

@@ -332,10 +332,25 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     )?;
     r.png("Radial SD per landmark (mm)", &prec_png)?;
     if let Some(choice) = &results.precision.reference {
+        let cands: Vec<String> = choice
+            .candidates
+            .iter()
+            .take(4)
+            .map(|(p, sd)| format!("({}, {}) {:.2} mm", p[0], p[1], sd))
+            .collect();
         r.paragraph(format!(
-            "Most precise pair of palpable landmarks (the paper's criterion for the reference pair): {:?}. \
-             The study uses the paper's reference pair ({}, {}).",
-            choice, results.reference_pair[0], results.reference_pair[1]
+            "Reference pair by the paper's criterion (the most precise pair of palpable landmarks, \
+             combined SD sqrt(sd_a² + sd_b²)): ({}, {}){}; the best candidates: {}. \
+             The study uses the reference pair ({}, {}).",
+            choice.pair[0],
+            choice.pair[1],
+            choice
+                .combined_sd
+                .map(|v| format!(" at {v:.2} mm"))
+                .unwrap_or_default(),
+            cands.join(", "),
+            results.reference_pair[0],
+            results.reference_pair[1]
         ));
     }
 

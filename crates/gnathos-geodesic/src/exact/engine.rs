@@ -33,6 +33,14 @@
 //! processed in order of their smallest distance (a Dijkstra-like wavefront), so a
 //! pseudo-source's distance is final when it is emitted.
 //!
+//! A pseudo-source vertex `v` of an interior saddle (angle sum `Θ > 2π`) remembers the
+//! angular position `φ` (in its unrolled fan, counter-clockwise) of the direction back
+//! along the path that set its distance, and emits windows only for directions in
+//! `[φ + π, φ + Θ − π]` (widened by 1e-6 rad): any other continuation makes an angle
+//! below π on one side and is not a shortest path. When several shortest paths tie at
+//! `v`, the cone of any one of them is enough (a continuation outside it is shortened
+//! away, whichever path led to `v`). Boundary and non-manifold vertices emit everywhere.
+//!
 //! Vertex distances are only ever set to lengths of actual surface paths (when the ray to
 //! a vertex misses an interval by rounding, the path bends at the nearest interval end),
 //! so they are upper bounds that the propagation drives down to the exact value.

@@ -8,7 +8,11 @@
 //! pseudo-sources. Windows are pruned with the vertex filter of Xin and Wang (ICH,
 //! "Improving Chen and Han's algorithm on the discrete geodesic problem", 2009): the part
 //! of a window that a path through one of its edge's end vertices already beats is cut
-//! off (in closed form; see [`engine`](self) docs in the source). No pruning rule relies on
+//! off (in closed form; see [`engine`](self) docs in the source). A saddle vertex emits
+//! windows only into the cone of directions a shortest path through it may leave in
+//! (angles of at least π on both sides of the path that reached it; Mitchell, Mount and
+//! Papadimitriou 1987) — on scanned bone most vertices are barely saddles, so the cone is
+//! a few degrees wide. Windows are queued in a radix heap. No pruning rule relies on
 //! the propagation order, so — unlike VTP's triangle-oriented pruning — no vertex is left
 //! unreached on smooth spheres or tori.
 //!
@@ -358,12 +362,13 @@ impl<'s, 'm> ExactField<'s, 'm> {
 /// Matrix of exact geodesic distances between every pair of `points`.
 ///
 /// Each pair needs one propagation from either end, stopped once its targets are
-/// settled (early exit), so pairs are assigned to rows to keep every row's radius small:
-/// edge-graph distances (Dijkstra, upper bounds of the exact ones) are computed first;
-/// pairs are visited from the longest down and given to an end whose radius already
-/// covers them, else to the end with the larger radius, which grows to cover them. Each
-/// row then propagates only up to its largest graph distance (windows beyond are never
-/// queued). Rows run in parallel (rayon), the largest first; the matrix is symmetric.
+/// settled (early exit), so pairs are assigned to rows to keep the rows small:
+/// edge-graph distances (Dijkstra, upper bounds of the exact ones) are computed first,
+/// and a row's cost is estimated as the number of vertices within its radius. Pairs are
+/// visited from the longest down and given to the end whose cost grows least; then rows
+/// hand their farthest pairs to the other ends while that lowers the total. Each row
+/// propagates only up to its largest graph distance (windows beyond are never queued).
+/// Rows run in parallel (rayon), the largest first; the matrix is symmetric.
 pub fn distance_matrix(
     mesh: &TriMesh,
     points: &[SurfacePoint],
@@ -378,11 +383,14 @@ pub fn distance_matrix(
     }
     // Upper bounds from the edge graph: graph distance to a face corner, then straight.
     let pos = mesh.positions();
-    let graph_rows: Result<Vec<Vec<f64>>, GeodesicError> = points
+    // Per point: graph distances to the other points, and to every vertex (sorted: the
+    // number of vertices within a radius estimates a propagation's cost).
+    type GraphRow = (Vec<f64>, Vec<f64>);
+    let graph_rows: Result<Vec<GraphRow>, GeodesicError> = points
         .par_iter()
         .map(|p| {
             let g = crate::graph::distances(mesh, std::slice::from_ref(p))?;
-            Ok(points
+            let to_points = points
                 .iter()
                 .map(|q| {
                     let x = q.position(mesh);
@@ -391,29 +399,81 @@ pub fn distance_matrix(
                         .map(|&c| g[c as usize] + (pos[c as usize] - x).norm())
                         .fold(f64::INFINITY, f64::min)
                 })
-                .collect())
+                .collect();
+            let mut sorted: Vec<f64> = g.into_iter().filter(|d| d.is_finite()).collect();
+            sorted.sort_by(f64::total_cmp);
+            Ok((to_points, sorted))
         })
         .collect();
     let graph_rows = graph_rows?;
+    let cost = |i: usize, r: f64| graph_rows[i].1.partition_point(|&d| d <= r) as f64;
+    let bound = |i: usize, j: usize| graph_rows[i].0[j].min(graph_rows[j].0[i]);
     let mut pairs: Vec<(f64, usize, usize)> = Vec::with_capacity(n * (n - 1) / 2);
     for i in 0..n {
         for j in i + 1..n {
-            pairs.push((graph_rows[i][j].min(graph_rows[j][i]), i, j));
+            pairs.push((bound(i, j), i, j));
         }
     }
     pairs.sort_by(|a, b| b.0.total_cmp(&a.0));
+    // owner[i][j]: whether row i computes pair (i, j).
+    let mut owner = vec![vec![false; n]; n];
     let mut radius = vec![0.0f64; n];
-    let mut row_targets: Vec<Vec<usize>> = vec![Vec::new(); n];
     for &(d, i, j) in &pairs {
-        // An end that already covers the pair takes it; else the end with the larger
-        // radius grows (the cheaper growth when cost rises with the radius).
-        let row = if radius[i] >= d || (radius[j] < d && radius[i] >= radius[j]) {
-            i
-        } else {
-            j
-        };
+        // The end whose propagation grows least (in vertices) takes the pair.
+        let grow_i = cost(i, d.max(radius[i])) - cost(i, radius[i]);
+        let grow_j = cost(j, d.max(radius[j])) - cost(j, radius[j]);
+        let row = if grow_i <= grow_j { i } else { j };
         radius[row] = radius[row].max(d);
-        row_targets[row].push(if row == i { j } else { i });
+        owner[row][if row == i { j } else { i }] = true;
+    }
+    // Local improvement: hand a row's farthest pairs to their other ends while that
+    // lowers the total estimated cost.
+    for _ in 0..4 {
+        let mut improved = false;
+        for i in 0..n {
+            let mut mine: Vec<(f64, usize)> = (0..n)
+                .filter(|&j| owner[i][j])
+                .map(|j| (bound(i, j), j))
+                .collect();
+            mine.sort_by(|a, b| b.0.total_cmp(&a.0));
+            for cut in 1..=mine.len() {
+                let new_r = mine.get(cut).map_or(0.0, |m| m.0);
+                let mut delta = cost(i, new_r) - cost(i, radius[i]);
+                let mut grown: Vec<(usize, f64)> = Vec::new();
+                for &(d, j) in &mine[..cut] {
+                    let cur = grown
+                        .iter()
+                        .rev()
+                        .find(|g| g.0 == j)
+                        .map_or(radius[j], |g| g.1);
+                    if d > cur {
+                        delta += cost(j, d) - cost(j, cur);
+                        grown.push((j, d));
+                    }
+                }
+                if delta < 0.0 {
+                    for &(_, j) in &mine[..cut] {
+                        owner[i][j] = false;
+                        owner[j][i] = true;
+                    }
+                    for (j, d) in grown {
+                        radius[j] = radius[j].max(d);
+                    }
+                    radius[i] = new_r;
+                    improved = true;
+                    break;
+                }
+            }
+        }
+        if !improved {
+            break;
+        }
+    }
+    let row_targets: Vec<Vec<usize>> = (0..n)
+        .map(|i| (0..n).filter(|&j| owner[i][j]).collect())
+        .collect();
+    for (i, t) in row_targets.iter().enumerate() {
+        radius[i] = t.iter().map(|&j| bound(i, j)).fold(0.0, f64::max);
     }
     let mut order: Vec<usize> = (0..n).filter(|&i| !row_targets[i].is_empty()).collect();
     order.sort_by(|&a, &b| radius[b].total_cmp(&radius[a]));

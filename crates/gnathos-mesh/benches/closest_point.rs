@@ -38,7 +38,11 @@ fn sphere(levels: usize) -> TriMesh {
                 let (a, b) = (t[k], t[(k + 1) % 3]);
                 m[k] = *mid.entry((a.min(b), a.max(b))).or_insert_with(|| {
                     let (pa, pb) = (p[a as usize], p[b as usize]);
-                    p.push([(pa[0] + pb[0]) / 2.0, (pa[1] + pb[1]) / 2.0, (pa[2] + pb[2]) / 2.0]);
+                    p.push([
+                        (pa[0] + pb[0]) / 2.0,
+                        (pa[1] + pb[1]) / 2.0,
+                        (pa[2] + pb[2]) / 2.0,
+                    ]);
                     p.len() as u32 - 1
                 });
             }

@@ -10,6 +10,7 @@
 //! | [`icp`] | trimmed point-to-plane ICP on surfaces |
 //! | [`scaling`] | uniform, growth (the paper's), similarity, affine and TPS scaling |
 //! | [`tps`] | 3D thin-plate spline warp, kernel U(r) = r |
+//! | [`transfer`] | template landmark transfer: PCA starts + symmetric similarity/affine ICP, closest-point snap |
 //! | [`compare`] | signed closest-point distances (angle-weighted pseudo-normals), statistics, Hausdorff |
 //!
 //! Conventions: millimetres; a transform maps *source* coordinates to *target* coordinates
@@ -25,6 +26,7 @@ pub mod kabsch;
 pub mod register;
 pub mod scaling;
 pub mod tps;
+pub mod transfer;
 pub mod transform;
 pub mod umeyama;
 
@@ -46,5 +48,9 @@ pub use scaling::{
     Scaled, ScalingError, ScalingMethod, ScalingTarget, ThirdDirection, Warp,
 };
 pub use tps::{Tps, TpsError};
+pub use transfer::{
+    transfer_landmarks, Hypothesis, LandmarkTransfer, TransferError, TransferOptions,
+    TransferredLandmark,
+};
 pub use transform::{Transform, TransformError, TransformKind};
 pub use umeyama::umeyama;

@@ -293,8 +293,6 @@ pub(crate) struct Window {
     pub sy: f64,
     pub sigma: f64,
     pub parent: Origin,
-    /// Next window on the same side of the same face (list per half-edge).
-    pub next: u32,
     /// Already propagated (its interval is then frozen).
     pub done: bool,
 }
@@ -338,7 +336,6 @@ impl Window {
 
 /// Queue code of a pseudo-source event: `VERTEX | v` (else a window arena index).
 const VERTEX: u32 = 1 << 31;
-const NIL: u32 = u32::MAX;
 
 /// A query point that must be evaluated exactly (inside a face).
 #[derive(Debug, Clone)]
@@ -379,8 +376,8 @@ pub(crate) struct Workspace {
     /// Window indices popped (kept), in record mode.
     pub popped: Vec<u32>,
     face_target: Vec<u32>,
-    /// First window of each half-edge (side `3f + k`), `NIL` when none.
-    side_head: Vec<u32>,
+    /// Windows of each half-edge (side `3f + k`): interval as last seen and index.
+    side_windows: Vec<Vec<(f64, f64, u32)>>,
     pub targets: Vec<Target>,
     pub record: bool,
     /// Windows and pseudo-source events whose smallest distance exceeds this are never
@@ -408,8 +405,14 @@ impl Workspace {
         self.heap.clear();
         self.windows.clear();
         self.popped.clear();
-        self.side_head.clear();
-        self.side_head.resize(3 * geo.faces.len(), NIL);
+        if self.side_windows.len() == 3 * geo.faces.len() {
+            for l in &mut self.side_windows {
+                l.clear();
+            }
+        } else {
+            self.side_windows.clear();
+            self.side_windows.resize(3 * geo.faces.len(), Vec::new());
+        }
         self.record = record;
         self.limit = limit;
         self.created = 0;
@@ -535,49 +538,54 @@ impl Workspace {
             return;
         }
         // Trim against the windows already on this half-edge (MMP-style): each keeps
-        // the part where it is not beaten by the other; ends only (conservative).
-        let mut prev = NIL;
-        let mut cur = self.side_head[i];
-        while cur != NIL {
+        // the part where it is not beaten by the other; ends only (conservative). The
+        // half-edge's list holds each window's interval as last seen (a superset: windows
+        // only shrink), so windows that cannot overlap are skipped without loading them.
+        let mut list = std::mem::take(&mut self.side_windows[i]);
+        let alive = self.trim_against_list(&mut w, &mut list);
+        let key = w.min_distance();
+        if alive && key <= self.limit {
+            self.created += 1;
+            w.done = false;
+            self.windows.push(w);
+            let idx = (self.windows.len() - 1) as u32;
+            list.push((w.b0, w.b1, idx));
+            self.heap.push(key, idx);
+        }
+        self.side_windows[i] = list;
+    }
+
+    /// The list walk of [`Workspace::push_window`]; false when nothing of `w` is left.
+    fn trim_against_list(&mut self, w: &mut Window, list: &mut Vec<(f64, f64, u32)>) -> bool {
+        let mut k = 0;
+        while k < list.len() {
+            let (c0, c1, cur) = list[k];
+            if !(w.b1.min(c1) > w.b0.max(c0)) {
+                k += 1;
+                continue;
+            }
             let e = self.windows[cur as usize];
-            let next = e.next;
             if !(e.b1 > e.b0) {
-                // Dead: unlink.
-                if prev == NIL {
-                    self.side_head[i] = next;
-                } else {
-                    self.windows[prev as usize].next = next;
-                }
-                cur = next;
+                list.swap_remove(k);
                 continue;
             }
             let lo = w.b0.max(e.b0);
             let hi = w.b1.min(e.b1);
             if hi > lo {
-                let (w_worse, e_worse) = compare(&w, &e, lo, hi);
+                let (w_worse, e_worse) = compare(w, &e, lo, hi);
                 cut_ends(&mut w.b0, &mut w.b1, &w_worse);
                 if !e.done {
                     let em = &mut self.windows[cur as usize];
                     cut_ends(&mut em.b0, &mut em.b1, &e_worse);
+                    list[k] = (em.b0, em.b1, cur);
                 }
                 if !(w.b1 > w.b0) {
-                    return;
+                    return false;
                 }
             }
-            prev = cur;
-            cur = next;
+            k += 1;
         }
-        let key = w.min_distance();
-        if !(key <= self.limit) {
-            return;
-        }
-        self.created += 1;
-        w.next = self.side_head[i];
-        w.done = false;
-        self.windows.push(w);
-        let idx = (self.windows.len() - 1) as u32;
-        self.side_head[i] = idx;
-        self.heap.push(key, idx);
+        true
     }
 
     /// Trims `w` against the distances of its side's end vertices; false if nothing is left.
@@ -657,7 +665,6 @@ impl Workspace {
                     sy: s.1,
                     sigma,
                     parent,
-                    next: NIL,
                     done: false,
                 }
             } else {
@@ -670,7 +677,6 @@ impl Workspace {
                     sy: s.1,
                     sigma,
                     parent,
-                    next: NIL,
                     done: false,
                 }
             };

@@ -221,7 +221,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .map(|v| {
             let b = png(
                 &[
-                    target_layer.clone(),
+                    target_layer,
                     MeshLayer::flat(best_mesh, [40, 90, 220]).with_opacity(0.55),
                 ],
                 &[],
@@ -424,14 +424,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         Some(best_k),
     )?;
     r.figure(
-        &format!(
+        format!(
             "Superimposition (the paper's Figure 8): S1 scaled by {} and registered, in blue, over S2 in grey",
             best_method.name()
         ),
         superimposed,
     )?;
     r.figure(
-        &format!(
+        format!(
             "Distance map (the paper's Figure 9): distance of each vertex of S1 scaled by {} to S2, green = 0 to red = {:.2} mm",
             best_method.name(),
             best_max

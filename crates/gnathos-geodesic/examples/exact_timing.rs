@@ -1,5 +1,6 @@
 //! One-run timings of the exact solver (release): `cargo run --release -p gnathos-geodesic
-//! --example exact_timing -- MESH [SOURCE_VERTEX]` (MESH: .off, .ply or .stl).
+//! --example exact_timing -- MESH [SOURCE_VERTEX]` (MESH: .off, .ply or .stl). Set
+//! `NOMAT=1` to skip the 31 × 31 landmark matrix.
 
 #[path = "../tests/common/mod.rs"]
 mod common;

@@ -55,6 +55,8 @@ enum Command {
     Apply(cmd::apply::Args),
     /// Scale, register and compare every ordered pair of a study with every method (Table 2).
     Validate(cmd::validate::Args),
+    /// Place a template's landmarks on a mesh by registration and closest-point transfer.
+    TransferLandmarks(cmd::transfer::Args),
 }
 
 fn main() {
@@ -74,6 +76,7 @@ fn main() {
         Command::Register(a) => cmd::register::run(a),
         Command::Apply(a) => cmd::apply::run(a),
         Command::Validate(a) => cmd::validate::run(a),
+        Command::TransferLandmarks(a) => cmd::transfer::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

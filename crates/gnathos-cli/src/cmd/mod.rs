@@ -13,4 +13,5 @@ pub mod register;
 pub mod scale;
 pub mod study;
 pub mod synth;
+pub mod transfer;
 pub mod validate;

@@ -9,6 +9,7 @@ use anyhow::Context;
 use gnathos_fit::{transfer_landmarks, TransferOptions};
 use gnathos_io::landmarks::{write_landmarks, LandmarkFormat, NamedLandmarkSet};
 use gnathos_mesh::nalgebra::Vector3;
+use gnathos_mesh::Frame;
 use gnathos_morpho::scheme::Scheme;
 use gnathos_morpho::sides::{check_sides, SideCheckOptions};
 use serde::Serialize;
@@ -44,6 +45,11 @@ pub struct Args {
     /// Name of the landmark set in the output (the specimen id for multi-set formats).
     #[arg(long, value_name = "NAME")]
     pub name: Option<String>,
+    /// Label the output with this frame (RAS or LPS) without changing coordinates: needed by
+    /// formats that must declare one (mrk-json) and by study manifests; the target mesh's own
+    /// frame is used as is, so only declare it when you accept that.
+    #[arg(long, value_name = "FRAME")]
+    pub declare_frame: Option<String>,
     /// Skip the affine refinement (similarity only).
     #[arg(long)]
     pub no_affine: bool,
@@ -123,6 +129,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         &args.mesh.display().to_string(),
     )
     .ok();
+    let mut landmarks = result.landmarks.clone();
+    if let Some(f) = &args.declare_frame {
+        landmarks.frame = Some(
+            f.parse::<Frame>()
+                .map_err(|e| anyhow::anyhow!("--declare-frame {f}: {e}"))?,
+        );
+    }
     let name = args.name.clone().or_else(|| {
         args.mesh
             .file_stem()
@@ -130,7 +143,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     });
     write_landmarks(
         &args.output,
-        &[NamedLandmarkSet::new(name, result.landmarks.clone())],
+        &[NamedLandmarkSet::new(name, landmarks)],
         format,
     )
     .with_context(|| format!("writing {}", args.output.display()))?;

@@ -14,6 +14,7 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 crate="$(dirname "$here")"
 out="${OUT:-$(mktemp -d)}"
 mkdir -p "$out"
+out="$(cd "$out" && pwd)"   # absolute: the checks below run from the crate folder
 
 run_example() {
   (cd "$crate" && cargo run -q -p gnathos-report --example report_demo -- "$@")

@@ -102,21 +102,28 @@ pub fn write_outputs(results: &StudyResults, dir: &Path) -> anyhow::Result<Vec<P
     let mut files = results
         .write_tables(dir)
         .with_context(|| format!("cannot write the study tables into {}", dir.display()))?;
-    let figs: [(&str, String); 3] = [
+    // A figure is left out (with a note on stderr) when the study has no data for it, e.g.
+    // the precision plot when every specimen has a single observation.
+    let figs: [(&str, Result<String, gnathos_report::plot::PlotError>); 3] = [
         (
             "global_ratios.svg",
-            figures::global_ratio_plot(results).to_svg()?,
+            figures::global_ratio_plot(results).to_svg(),
         ),
         (
             "lr_averages.svg",
-            figures::lr_average_plot(results).to_svg()?,
+            figures::lr_average_plot(results).to_svg(),
         ),
-        ("precision.svg", figures::precision_plot(results).to_svg()?),
+        ("precision.svg", figures::precision_plot(results).to_svg()),
     ];
     for (name, svg) in figs {
-        let p = dir.join(name);
-        gnathos_io::write_atomic(&p, svg.as_bytes())?;
-        files.push(p);
+        match svg {
+            Ok(svg) => {
+                let p = dir.join(name);
+                gnathos_io::write_atomic(&p, svg.as_bytes())?;
+                files.push(p);
+            }
+            Err(e) => eprintln!("note: {name} not drawn: {e}"),
+        }
     }
     Ok(files)
 }

@@ -139,3 +139,19 @@ proptest! {
         prop_assert!(((back - p).norm() - fast.distance).abs() <= 1e-9);
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(32))]
+    /// Far from the origin, f32 node bounds round; rounding outward must keep results exact.
+    #[test]
+    fn bvh_equals_brute_force_far_from_origin(seed in any::<u64>(), n in 1usize..200, q in prop::array::uniform3(-15.0f64..15.0)) {
+        let soup = random_soup(seed, n);
+        let shift = [12_345.678, -3_210.987, 543.21];
+        let pos: Vec<[f64; 3]> = soup.positions().iter().map(|p| [p.x + shift[0], p.y + shift[1], p.z + shift[2]]).collect();
+        let m = TriMesh::from_arrays(&pos, soup.faces()).unwrap();
+        let p = Point3::new(q[0] + shift[0], q[1] + shift[1], q[2] + shift[2]);
+        let fast = m.bvh().closest_point(&p).unwrap();
+        let slow = m.bvh().closest_point_linear(&p, f64::INFINITY).unwrap();
+        prop_assert!((fast.distance - slow.distance).abs() <= 1e-9);
+    }
+}

@@ -21,10 +21,12 @@ const BINS: usize = 16;
 const SAH_MAX_DEPTH: usize = 64;
 const QUERY_STACK: usize = 128;
 
+/// 32 bytes: two nodes per cache line. Bounds are stored in `f32`, rounded outward, so a
+/// box always contains its triangles and box distances stay valid lower bounds.
 #[derive(Debug, Clone, Copy)]
 struct Node {
-    min: [f64; 3],
-    max: [f64; 3],
+    min: [f32; 3],
+    max: [f32; 3],
     /// Leaf: first triangle; inner: index of the left child (right = left + 1).
     start: u32,
     /// Triangles in a leaf; 0 for an inner node.
@@ -130,8 +132,8 @@ impl Bvh {
                     }
                     cb.grow(centroids[f as usize]);
                 }
-                nodes[ni].min = b.min;
-                nodes[ni].max = b.max;
+                nodes[ni].min = b.min.map(round_down);
+                nodes[ni].max = b.max.map(round_up);
                 let count = hi - lo;
                 let split = if count <= LEAF_SIZE {
                     None
@@ -274,11 +276,33 @@ impl Bvh {
     }
 }
 
+/// The largest `f32` not above `x`.
+fn round_down(x: f64) -> f32 {
+    let f = x as f32;
+    if f as f64 > x {
+        f.next_down()
+    } else {
+        f
+    }
+}
+
+/// The smallest `f32` not below `x`.
+fn round_up(x: f64) -> f32 {
+    let f = x as f32;
+    if (f as f64) < x {
+        f.next_up()
+    } else {
+        f
+    }
+}
+
 #[inline]
 fn box_distance2(n: &Node, q: [f64; 3]) -> f64 {
     let mut d2 = 0.0;
     for k in 0..3 {
-        let d = (n.min[k] - q[k]).max(0.0).max(q[k] - n.max[k]);
+        let d = (n.min[k] as f64 - q[k])
+            .max(0.0)
+            .max(q[k] - n.max[k] as f64);
         d2 += d * d;
     }
     d2

@@ -6,7 +6,6 @@
 //! wrong (unknown flag, missing argument).
 
 mod cmd;
-mod colors;
 mod figures;
 mod output;
 mod points;

@@ -25,6 +25,7 @@ pub mod landmarks;
 pub mod measures;
 mod mesh;
 pub mod repair;
+pub mod shapes;
 pub mod spatial;
 pub mod summary;
 pub mod surface_point;

@@ -127,3 +127,18 @@ fn units_guess_from_extent() {
     assert_eq!(UnitsGuess::from_extent(0.11), UnitsGuess::ProbablyMetres);
     assert_eq!(UnitsGuess::from_extent(3000.0), UnitsGuess::Unclear);
 }
+
+#[test]
+fn shapes_icosphere_counts_and_radius() {
+    use gnathos_mesh::nalgebra::Point3;
+    let c = Point3::new(1.0, -2.0, 3.0);
+    let m = gnathos_mesh::shapes::icosphere(7.0, c, 2).unwrap();
+    assert_eq!(m.vertex_count(), 10 * 16 + 2);
+    assert_eq!(m.face_count(), 20 * 16);
+    assert!(m.topology().is_closed_manifold());
+    assert!(m.signed_volume() > 0.0, "outward winding");
+    for p in m.positions() {
+        assert_relative_eq!((p - c).norm(), 7.0, epsilon = 1e-12);
+    }
+    assert!(gnathos_mesh::shapes::icosphere(f64::NAN, c, 1).is_err());
+}

@@ -720,16 +720,15 @@ impl StudyResults {
         ]
     }
 
-    /// Writes `results.json` and the CSV tables into `dir` (created if needed).
+    /// Writes `results.json` and the CSV tables into `dir` (created if needed), each atomically
+    /// through [`gnathos_io::write_atomic`].
     pub fn write_tables(&self, dir: &Path) -> std::io::Result<Vec<PathBuf>> {
         std::fs::create_dir_all(dir)?;
         let mut written = Vec::new();
         let json = serde_json::to_string_pretty(self).map_err(std::io::Error::other)?;
         for (name, text) in std::iter::once(("results.json", json)).chain(self.tables()) {
             let p = dir.join(name);
-            let tmp = dir.join(format!(".{name}.tmp"));
-            std::fs::write(&tmp, text)?;
-            std::fs::rename(&tmp, &p)?;
+            gnathos_io::write_atomic(&p, text.as_bytes()).map_err(std::io::Error::other)?;
             written.push(p);
         }
         Ok(written)

@@ -235,7 +235,12 @@ fn write_field(out: &Path, mesh: &TriMesh, values: Vec<f64>) -> anyhow::Result<(
         .copied()
         .filter(|v| v.is_finite())
         .fold(0.0f64, f64::max);
-    let colors = crate::colors::sequential(&values, finite_max);
+    // Green (0) to red (the farthest reached vertex); unreachable vertices get the map's grey.
+    let colors = gnathos_report::colors_for(
+        &values,
+        gnathos_report::ColorMap::Sequential,
+        (0.0, finite_max),
+    );
     m.set_colors(Some(colors))?;
     // Unreachable vertices (another component) are stored as -1 in the scalar field.
     let stored: Vec<f64> = values

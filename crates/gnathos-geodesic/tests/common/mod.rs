@@ -321,164 +321,25 @@ pub fn real_dir() -> Option<PathBuf> {
     }
 }
 
+/// Reads a mesh with gnathos-io (OFF, PLY, binary STL welded exactly: the vertex order the
+/// fixtures were made with).
+pub fn read_mesh(path: &std::path::Path) -> TriMesh {
+    gnathos_io::read_mesh(path)
+        .unwrap_or_else(|e| panic!("{e}"))
+        .mesh
+}
+
 /// Reads an ASCII OFF file.
 pub fn read_off(path: &std::path::Path) -> TriMesh {
-    let text = std::fs::read_to_string(path).unwrap();
-    let mut it = text
-        .lines()
-        .map(|l| l.split('#').next().unwrap_or("").trim())
-        .filter(|l| !l.is_empty());
-    let head = it.next().unwrap();
-    let counts_line = if head.starts_with("OFF") && head.len() > 3 {
-        head[3..].trim().to_string()
-    } else {
-        it.next().unwrap().to_string()
-    };
-    let c: Vec<usize> = counts_line
-        .split_whitespace()
-        .map(|x| x.parse().unwrap())
-        .collect();
-    let mut pos = Vec::with_capacity(c[0]);
-    for _ in 0..c[0] {
-        let v: Vec<f64> = it
-            .next()
-            .unwrap()
-            .split_whitespace()
-            .map(|x| x.parse().unwrap())
-            .collect();
-        pos.push([v[0], v[1], v[2]]);
-    }
-    let mut faces = Vec::with_capacity(c[1]);
-    for _ in 0..c[1] {
-        let v: Vec<u32> = it
-            .next()
-            .unwrap()
-            .split_whitespace()
-            .map(|x| x.parse().unwrap())
-            .collect();
-        faces.push([v[1], v[2], v[3]]);
-    }
-    TriMesh::from_arrays(&pos, &faces).unwrap()
+    read_mesh(path)
 }
 
 /// Reads a binary STL file and welds identical corners.
 pub fn read_stl(path: &std::path::Path) -> TriMesh {
-    let b = std::fs::read(path).unwrap();
-    let n = u32::from_le_bytes([b[80], b[81], b[82], b[83]]) as usize;
-    let mut pos = Vec::with_capacity(3 * n);
-    let mut faces = Vec::with_capacity(n);
-    for i in 0..n {
-        let o = 84 + 50 * i + 12;
-        for k in 0..3 {
-            let r = |j: usize| {
-                let s = o + 12 * k + 4 * j;
-                f32::from_le_bytes([b[s], b[s + 1], b[s + 2], b[s + 3]]) as f64
-            };
-            pos.push([r(0), r(1), r(2)]);
-        }
-        faces.push([3 * i as u32, 3 * i as u32 + 1, 3 * i as u32 + 2]);
-    }
-    let m = TriMesh::from_arrays(&pos, &faces).unwrap();
-    m.weld_vertices(0.0).0
+    read_mesh(path)
 }
 
-/// Reads a PLY file (ASCII or binary little endian; float/double x y z, list faces).
+/// Reads a PLY file.
 pub fn read_ply(path: &std::path::Path) -> TriMesh {
-    let b = std::fs::read(path).unwrap();
-    let end = b.windows(10).position(|w| w == b"end_header").unwrap();
-    let head = String::from_utf8_lossy(&b[..end]).to_string();
-    let mut body = end + 10;
-    while b[body] != b'\n' {
-        body += 1;
-    }
-    body += 1;
-    let ascii = head.contains("format ascii");
-    let mut nv = 0;
-    let mut nf = 0;
-    let mut vprops: Vec<String> = Vec::new();
-    let mut flist: (String, String) = (String::new(), String::new());
-    let mut cur = "";
-    for l in head.lines() {
-        let p: Vec<&str> = l.split_whitespace().collect();
-        match p.as_slice() {
-            ["element", "vertex", n] => {
-                nv = n.parse().unwrap();
-                cur = "v";
-            }
-            ["element", "face", n] => {
-                nf = n.parse().unwrap();
-                cur = "f";
-            }
-            ["property", "list", c, i, _] if cur == "f" => flist = (c.to_string(), i.to_string()),
-            ["property", t, _] if cur == "v" => vprops.push(t.to_string()),
-            _ => {}
-        }
-    }
-    let size = |t: &str| match t {
-        "char" | "uchar" | "int8" | "uint8" => 1,
-        "short" | "ushort" | "int16" | "uint16" => 2,
-        "double" | "float64" => 8,
-        _ => 4,
-    };
-    let mut pos = Vec::with_capacity(nv);
-    let mut faces = Vec::with_capacity(nf);
-    if ascii {
-        let text = String::from_utf8_lossy(&b[body..]).to_string();
-        let mut lines = text.lines();
-        for _ in 0..nv {
-            let v: Vec<f64> = lines
-                .next()
-                .unwrap()
-                .split_whitespace()
-                .map(|x| x.parse().unwrap())
-                .collect();
-            pos.push([v[0], v[1], v[2]]);
-        }
-        for _ in 0..nf {
-            let v: Vec<u32> = lines
-                .next()
-                .unwrap()
-                .split_whitespace()
-                .map(|x| x.parse().unwrap())
-                .collect();
-            faces.push([v[1], v[2], v[3]]);
-        }
-    } else {
-        let rd = |o: usize, t: &str| -> f64 {
-            match t {
-                "double" | "float64" => f64::from_le_bytes(b[o..o + 8].try_into().unwrap()),
-                "float" | "float32" => f32::from_le_bytes(b[o..o + 4].try_into().unwrap()) as f64,
-                "uchar" | "uint8" => b[o] as f64,
-                "char" | "int8" => b[o] as i8 as f64,
-                "int" | "int32" => i32::from_le_bytes(b[o..o + 4].try_into().unwrap()) as f64,
-                "uint" | "uint32" => u32::from_le_bytes(b[o..o + 4].try_into().unwrap()) as f64,
-                _ => panic!("ply type {t}"),
-            }
-        };
-        let mut o = body;
-        for _ in 0..nv {
-            let mut v = [0.0; 3];
-            for (k, t) in vprops.iter().enumerate() {
-                if k < 3 {
-                    v[k] = rd(o, t);
-                }
-                o += size(t);
-            }
-            pos.push(v);
-        }
-        for _ in 0..nf {
-            let c = rd(o, &flist.0) as usize;
-            o += size(&flist.0);
-            let mut f = [0u32; 3];
-            for k in 0..c {
-                let x = rd(o, &flist.1) as u32;
-                if k < 3 {
-                    f[k] = x;
-                }
-                o += size(&flist.1);
-            }
-            faces.push(f);
-        }
-    }
-    TriMesh::from_arrays(&pos, &faces).unwrap()
+    read_mesh(path)
 }

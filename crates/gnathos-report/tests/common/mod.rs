@@ -1,75 +1,18 @@
 //! Analytic test shapes shared by the tests and examples.
 #![allow(dead_code)]
 
-use std::collections::HashMap;
-
-use gnathos_mesh::nalgebra::{Point3, Vector3};
+use gnathos_mesh::nalgebra::Point3;
 use gnathos_mesh::TriMesh;
 
 /// Icosphere of `radius` about `center`, `subdivisions` loop subdivisions (20·4^s faces),
 /// counter-clockwise seen from outside.
 pub fn icosphere(center: [f64; 3], radius: f64, subdivisions: u32) -> TriMesh {
-    let t = (1.0 + 5f64.sqrt()) / 2.0;
-    let mut v: Vec<Vector3<f64>> = [
-        [-1.0, t, 0.0],
-        [1.0, t, 0.0],
-        [-1.0, -t, 0.0],
-        [1.0, -t, 0.0],
-        [0.0, -1.0, t],
-        [0.0, 1.0, t],
-        [0.0, -1.0, -t],
-        [0.0, 1.0, -t],
-        [t, 0.0, -1.0],
-        [t, 0.0, 1.0],
-        [-t, 0.0, -1.0],
-        [-t, 0.0, 1.0],
-    ]
-    .iter()
-    .map(|p| Vector3::new(p[0], p[1], p[2]).normalize())
-    .collect();
-    let mut f: Vec<[u32; 3]> = vec![
-        [0, 11, 5],
-        [0, 5, 1],
-        [0, 1, 7],
-        [0, 7, 10],
-        [0, 10, 11],
-        [1, 5, 9],
-        [5, 11, 4],
-        [11, 10, 2],
-        [10, 7, 6],
-        [7, 1, 8],
-        [3, 9, 4],
-        [3, 4, 2],
-        [3, 2, 6],
-        [3, 6, 8],
-        [3, 8, 9],
-        [4, 9, 5],
-        [2, 4, 11],
-        [6, 2, 10],
-        [8, 6, 7],
-        [9, 8, 1],
-    ];
-    for _ in 0..subdivisions {
-        let mut mid: HashMap<(u32, u32), u32> = HashMap::new();
-        let mut nf = Vec::with_capacity(f.len() * 4);
-        let mut midpoint = |a: u32, b: u32, v: &mut Vec<Vector3<f64>>| -> u32 {
-            let key = (a.min(b), a.max(b));
-            *mid.entry(key).or_insert_with(|| {
-                v.push(((v[a as usize] + v[b as usize]) * 0.5).normalize());
-                (v.len() - 1) as u32
-            })
-        };
-        for &[a, b, c] in &f {
-            let ab = midpoint(a, b, &mut v);
-            let bc = midpoint(b, c, &mut v);
-            let ca = midpoint(c, a, &mut v);
-            nf.extend_from_slice(&[[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
-        }
-        f = nf;
-    }
-    let c = Vector3::new(center[0], center[1], center[2]);
-    let pos = v.iter().map(|p| Point3::from(c + p * radius)).collect();
-    TriMesh::new(pos, f).expect("valid icosphere")
+    gnathos_mesh::shapes::icosphere(
+        radius,
+        Point3::new(center[0], center[1], center[2]),
+        subdivisions,
+    )
+    .expect("valid icosphere")
 }
 
 /// Torus about the z axis: major radius `big_r`, minor `small_r`, `nu` × `nv` quads.

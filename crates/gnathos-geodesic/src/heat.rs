@@ -656,6 +656,23 @@ pub fn distance_matrix(
         return Ok(Vec::new());
     }
     let solver = HeatSolver::new(mesh, HeatOptions::default())?;
+    distance_matrix_with(&solver, mesh, points)
+}
+
+/// [`distance_matrix`] on a solver already built for `mesh` (with its own options), for
+/// holders of a long-lived solver.
+pub fn distance_matrix_with(
+    solver: &HeatSolver,
+    mesh: &TriMesh,
+    points: &[SurfacePoint],
+) -> Result<Vec<Vec<f64>>, GeodesicError> {
+    for p in points {
+        check_point(mesh, p)?;
+    }
+    check_same_component(mesh, points)?;
+    if points.is_empty() {
+        return Ok(Vec::new());
+    }
     let fields = solver.distances_from_each(points)?;
     let mut m: Vec<Vec<f64>> = fields
         .iter()

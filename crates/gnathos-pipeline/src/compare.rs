@@ -71,28 +71,13 @@ pub fn compare(options: &CompareOptions) -> Result<CompareReport> {
     check_tolerance(options.tolerance)?;
     let a = load_mesh(&options.a, "A")?;
     let b = load_mesh(&options.b, "B")?;
-    if let (Some(fa), Some(fb)) = (a.frame(), b.frame()) {
-        if fa != fb {
-            return Err(PipelineError::new(
-                crate::ErrorKind::FrameOrUnits,
-                format!(
-                    "{} is in {fa} but {} is in {fb}; convert one of them first",
-                    options.a.display(),
-                    options.b.display()
-                ),
-            ));
-        }
-    }
-    let start = Instant::now();
-    let c = compare_meshes(
+    let (c, seconds) = compare_loaded(
         &a,
         &b,
-        &gnathos_fit::CompareOptions {
-            tolerance: options.tolerance,
-            signed: options.signed,
-        },
-    );
-    let seconds = start.elapsed().as_secs_f64();
+        [&options.a.display().to_string(), &options.b.display().to_string()],
+        options.tolerance,
+        options.signed,
+    )?;
     let mut bar = None;
     if let Some(out) = &options.colored {
         bar = Some(write_colored(out, &a, &c.a_to_b.values, options.signed)?);
@@ -111,6 +96,34 @@ pub fn compare(options: &CompareOptions) -> Result<CompareReport> {
         csv: shown_opt(options.csv.as_ref()),
         seconds,
     })
+}
+
+/// Compares two meshes already in memory, both ways (the Python package's `compare`;
+/// [`compare`] reads the files and calls this): checks the tolerance and that declared
+/// frames agree (`names` are A's and B's names in that message), then returns the
+/// comparison (per-vertex values in `a_to_b.values` and `b_to_a.values`) and its time in s.
+pub fn compare_loaded(
+    a: &TriMesh,
+    b: &TriMesh,
+    names: [&str; 2],
+    tolerance: f64,
+    signed: bool,
+) -> Result<(Comparison, f64)> {
+    check_tolerance(tolerance)?;
+    if let (Some(fa), Some(fb)) = (a.frame(), b.frame()) {
+        if fa != fb {
+            return Err(PipelineError::new(
+                crate::ErrorKind::FrameOrUnits,
+                format!(
+                    "{} is in {fa} but {} is in {fb}; convert one of them first",
+                    names[0], names[1]
+                ),
+            ));
+        }
+    }
+    let start = Instant::now();
+    let c = compare_meshes(a, b, &gnathos_fit::CompareOptions { tolerance, signed });
+    Ok((c, start.elapsed().as_secs_f64()))
 }
 
 /// The colour bar path for a coloured mesh `out`: `<dir>/<stem>.colorbar.svg`.

@@ -2,6 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
+use gnathos_mesh::{LandmarkSet, TriMesh};
 use gnathos_morpho::measure::{measure_pairs, SpecimenMeasurements};
 use gnathos_morpho::scheme::Scheme;
 use gnathos_morpho::snap::SnapOptions;
@@ -42,27 +43,48 @@ pub fn measure(options: &MeasureOptions) -> Result<Measured> {
     let scheme = Scheme::resolve(&options.scheme, Path::new("."))?;
     let mesh = load_mesh_plain(&options.mesh)?;
     let loaded = load_landmarks(&options.landmarks, None, None, &LoadOptions::default())?;
-    let snap = SnapOptions {
-        warn_mm: options.warn_offset,
-        refuse_mm: options.max_offset,
-        ..SnapOptions::default()
-    };
     let context = options.landmarks.display().to_string();
-    let (measurements, report) = measure_pairs(
+    let mut measured = measure_set(
         &mesh,
         &loaded.set,
         &scheme,
-        None,
         options.method,
-        &snap,
+        options.warn_offset,
+        options.max_offset,
         &context,
     )?;
     let mut notes = loaded.notes;
-    for (id, d) in &report.warnings {
-        notes.push(format!(
-            "warning: landmark {id} is {d:.2} mm from the surface (snapped)"
-        ));
-    }
+    notes.append(&mut measured.notes);
+    measured.notes = notes;
+    Ok(measured)
+}
+
+/// Measures every pair of `scheme` on `mesh` from landmarks already in memory (the Python
+/// package's `measure(V, F, landmarks)`; [`measure`] reads the files and calls this).
+///
+/// Landmarks are snapped first: a note beyond `warn_offset` mm, an error beyond
+/// `max_offset` mm; `context` names the landmarks in messages (e.g. the file name).
+pub fn measure_set(
+    mesh: &TriMesh,
+    set: &LandmarkSet,
+    scheme: &Scheme,
+    method: DistanceMethod,
+    warn_offset: f64,
+    max_offset: f64,
+    context: &str,
+) -> Result<Measured> {
+    let snap = SnapOptions {
+        warn_mm: warn_offset,
+        refuse_mm: max_offset,
+        ..SnapOptions::default()
+    };
+    let (measurements, report) =
+        measure_pairs(mesh, set, scheme, None, method, &snap, context)?;
+    let notes = report
+        .warnings
+        .iter()
+        .map(|(id, d)| format!("warning: landmark {id} is {d:.2} mm from the surface (snapped)"))
+        .collect();
     Ok(Measured {
         measurements,
         notes,

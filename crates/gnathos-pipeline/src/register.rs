@@ -136,6 +136,111 @@ pub struct RegisterReport {
     pub notes: Vec<String>,
 }
 
+/// A registration whose inputs are already in memory (the Python package's `register`;
+/// [`register`] reads the files and calls [`register_loaded`]).
+#[derive(Debug, Clone, Copy)]
+pub struct RegisterInputs<'a> {
+    /// Source mesh (the one that moves).
+    pub mesh: &'a TriMesh,
+    /// Source landmarks (snapped onto `mesh` here).
+    pub source_landmarks: &'a LandmarkSet,
+    /// Target landmarks.
+    pub target_landmarks: &'a LandmarkSet,
+    /// Target mesh (required for icp; the target landmarks are snapped onto it when given).
+    pub target_mesh: Option<&'a TriMesh>,
+    /// Registration method.
+    pub method: RegisterMethod,
+    /// Landmark ids for kabsch (None: every common landmark).
+    pub landmarks: Option<&'a [String]>,
+    /// ICP: fraction of the closest pairs kept each iteration.
+    pub icp_trim: f64,
+    /// ICP: iteration cap.
+    pub icp_iterations: usize,
+}
+
+/// The result of [`register_loaded`]: the moved mesh and landmarks and the figures of
+/// [`RegisterReport`] (same keys, without the file names).
+#[derive(Debug, Clone, Serialize)]
+pub struct RegisterOutcome {
+    /// Method name.
+    pub method: &'static str,
+    /// FRE, TRE and the method's details.
+    #[serde(flatten)]
+    pub result: Registered,
+    /// The transform as JSON.
+    pub transform: serde_json::Value,
+    /// The registered source mesh.
+    #[serde(skip)]
+    pub moved: TriMesh,
+    /// The registered source landmarks (snapped, then moved).
+    #[serde(skip)]
+    pub moved_landmarks: LandmarkSet,
+    /// Lines for the user (warnings).
+    #[serde(skip)]
+    pub notes: Vec<String>,
+}
+
+/// Snaps the landmarks, registers the source onto the target and moves it.
+pub fn register_loaded(inputs: &RegisterInputs<'_>) -> Result<RegisterOutcome> {
+    let mut notes = Vec::new();
+    let mesh = inputs.mesh;
+    let snapped = snap(mesh, inputs.source_landmarks, "--source-landmarks")?;
+    notes.extend(snapped.warning_notes("--source-landmarks"));
+    let source = snapped.set;
+    let mut target = inputs.target_landmarks.clone();
+    if let Some(tm) = inputs.target_mesh {
+        let s = snap(tm, &target, "--target-landmarks")?;
+        notes.extend(s.warning_notes("--target-landmarks"));
+        target = s.set;
+    }
+    if inputs.landmarks.is_some() && inputs.method != RegisterMethod::Kabsch {
+        return Err(PipelineError::input("--landmarks chooses the fiducials of --method kabsch; chin-axis and icp use 1, 2, 3, 7L, 7R"));
+    }
+    let icp_options = IcpOptions {
+        max_iterations: inputs.icp_iterations,
+        trim_fraction: inputs.icp_trim,
+        ..IcpOptions::default()
+    };
+    let result = match inputs.method {
+        RegisterMethod::Kabsch => {
+            let refs: Option<Vec<&str>> = inputs
+                .landmarks
+                .map(|v| v.iter().map(String::as_str).collect());
+            let r = register_landmarks(&source, &target, refs.as_deref(), LandmarkFit::Rigid)
+                .context("Kabsch registration")?;
+            Registered {
+                transform: r.transform,
+                fre: r.fre,
+                tre: r.tre,
+                chin_axis_angle_deg: None,
+                icp_iterations: None,
+                icp_converged: None,
+                icp_rms: None,
+            }
+        }
+        RegisterMethod::ChinAxis => register_chin_axis(mesh, &source, &target, None)?,
+        RegisterMethod::Icp => {
+            let Some(tm) = inputs.target_mesh else {
+                return Err(PipelineError::input(
+                    "--method icp needs --target-mesh (the surface ICP refines onto)",
+                ));
+            };
+            register_chin_axis(mesh, &source, &target, Some((tm, &icp_options)))?
+        }
+    };
+    let moved = result.transform.apply_to_mesh(mesh)?;
+    let moved_landmarks = result.transform.apply_landmarks(&source);
+    let transform = result.transform.to_json_value();
+    Ok(RegisterOutcome {
+        method: inputs.method.name(),
+        result,
+        transform,
+        moved,
+        moved_landmarks,
+        notes,
+    })
+}
+
 /// Reads the inputs, registers, writes the outputs.
 pub fn register(options: &RegisterOptions) -> Result<RegisterReport> {
     let mut notes = Vec::new();
@@ -151,9 +256,6 @@ pub fn register(options: &RegisterOptions) -> Result<RegisterReport> {
         &role("--source-landmarks"),
     )?;
     notes.extend(src.notes);
-    let snapped = snap(&mesh, &src.set, "--source-landmarks")?;
-    notes.extend(snapped.warning_notes("--source-landmarks"));
-    let source = snapped.set;
     let tgt = load_landmarks(
         &options.target_landmarks,
         None,
@@ -161,72 +263,39 @@ pub fn register(options: &RegisterOptions) -> Result<RegisterReport> {
         &role("--target-landmarks"),
     )?;
     notes.extend(tgt.notes);
-    let mut target = tgt.set;
     let target_mesh = match &options.target_mesh {
         Some(p) => Some(load_mesh(p, "--target-mesh")?),
         None => None,
     };
-    if let Some(tm) = &target_mesh {
-        let s = snap(tm, &target, "--target-landmarks")?;
-        notes.extend(s.warning_notes("--target-landmarks"));
-        target = s.set;
-    }
-    if options.landmarks.is_some() && options.method != RegisterMethod::Kabsch {
-        return Err(PipelineError::input("--landmarks chooses the fiducials of --method kabsch; chin-axis and icp use 1, 2, 3, 7L, 7R"));
-    }
-    let icp_options = IcpOptions {
-        max_iterations: options.icp_iterations,
-        trim_fraction: options.icp_trim,
-        ..IcpOptions::default()
-    };
-    let result = match options.method {
-        RegisterMethod::Kabsch => {
-            let refs: Option<Vec<&str>> = options
-                .landmarks
-                .as_ref()
-                .map(|v| v.iter().map(String::as_str).collect());
-            let r = register_landmarks(&source, &target, refs.as_deref(), LandmarkFit::Rigid)
-                .context("Kabsch registration")?;
-            Registered {
-                transform: r.transform,
-                fre: r.fre,
-                tre: r.tre,
-                chin_axis_angle_deg: None,
-                icp_iterations: None,
-                icp_converged: None,
-                icp_rms: None,
-            }
-        }
-        RegisterMethod::ChinAxis => register_chin_axis(&mesh, &source, &target, None)?,
-        RegisterMethod::Icp => {
-            let Some(tm) = &target_mesh else {
-                return Err(PipelineError::input(
-                    "--method icp needs --target-mesh (the surface ICP refines onto)",
-                ));
-            };
-            register_chin_axis(&mesh, &source, &target, Some((tm, &icp_options)))?
-        }
-    };
-    let moved = result.transform.apply_to_mesh(&mesh)?;
+    let outcome = register_loaded(&RegisterInputs {
+        mesh: &mesh,
+        source_landmarks: &src.set,
+        target_landmarks: &tgt.set,
+        target_mesh: target_mesh.as_ref(),
+        method: options.method,
+        landmarks: options.landmarks.as_deref(),
+        icp_trim: options.icp_trim,
+        icp_iterations: options.icp_iterations,
+    })?;
+    notes.extend(outcome.notes);
     gnathos_io::write_mesh(
         &options.output,
-        &moved,
+        &outcome.moved,
         &gnathos_io::WriteOptions::default(),
     )?;
-    let text = result.transform.to_json_string();
     if let Some(t) = &options.transform {
+        let text = outcome.result.transform.to_json_string();
         gnathos_io::write_atomic(t, text.as_bytes())?;
     }
     if let Some(p) = &options.output_landmarks {
-        write_landmark_set(p, &result.transform.apply_landmarks(&source))?;
+        write_landmark_set(p, &outcome.moved_landmarks)?;
     }
-    let transform = result.transform.to_json_value();
     Ok(RegisterReport {
-        method: options.method.name(),
+        method: outcome.method,
         output: options.output.display().to_string(),
         transform_file: options.transform.as_ref().map(|p| p.display().to_string()),
-        result,
-        transform,
+        result: outcome.result,
+        transform: outcome.transform,
         notes,
     })
 }

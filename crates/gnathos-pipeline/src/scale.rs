@@ -224,6 +224,139 @@ pub struct ScaleReport {
     pub notes: Vec<String>,
 }
 
+/// A scaling whose inputs are already in memory (the Python package's `scale`; [`scale`]
+/// reads the files and calls [`scale_loaded`]).
+#[derive(Debug, Clone, Copy)]
+pub struct ScaleInputs<'a> {
+    /// Source mesh.
+    pub mesh: &'a TriMesh,
+    /// Source landmarks (snapped onto `mesh` here).
+    pub source_landmarks: &'a LandmarkSet,
+    /// Target landmarks (needed by every method but uniform).
+    pub target_landmarks: Option<&'a LandmarkSet>,
+    /// Target mesh: its landmarks are snapped onto it, and uniform scaling measures the
+    /// target reference length on it.
+    pub target_mesh: Option<&'a TriMesh>,
+    /// Scaling method.
+    pub method: ScaleMethod,
+    /// Target reference length, mm (uniform; overrides the one measured on the target mesh).
+    pub reference_length: Option<f64>,
+    /// Reference pair for uniform scaling.
+    pub reference_pair: &'a [String; 2],
+    /// Third growth direction rule.
+    pub growth_third: ThirdDirection,
+    /// TPS regularisation (0 = interpolating).
+    pub tps_lambda: f64,
+}
+
+/// The result of [`scale_loaded`]: the scaled mesh and landmarks, and the figures of
+/// [`ScaleReport`] (same keys, without the file names).
+#[derive(Debug, Clone, Serialize)]
+pub struct ScaleOutcome {
+    /// The scaled mesh, landmarks and warp.
+    #[serde(skip)]
+    pub scaled: gnathos_fit::Scaled,
+    /// Method name.
+    pub method: &'static str,
+    /// Vertices of the output.
+    pub vertices: usize,
+    /// Faces of the output.
+    pub faces: usize,
+    /// Uniform scale factor, when the map has one.
+    pub scale: Option<f64>,
+    /// Reference pair (uniform).
+    pub reference_pair: Option<[String; 2]>,
+    /// Source reference length, mm.
+    pub source_reference: Option<f64>,
+    /// Target reference length, mm.
+    pub target_reference: Option<f64>,
+    /// Growth factors and directions (growth).
+    pub growth: Option<gnathos_fit::GrowthReport>,
+    /// RMS distance scaled source landmarks → target landmarks, mm (0 for tps with λ = 0).
+    pub landmark_rms: Option<f64>,
+    /// Largest snapping offset of the source landmarks, mm.
+    pub source_snap_max_offset: f64,
+    /// The transform (4×4 or TPS coefficients) as JSON.
+    pub transform: serde_json::Value,
+    /// Lines for the user (warnings).
+    #[serde(skip)]
+    pub notes: Vec<String>,
+}
+
+/// Snaps the landmarks, measures reference lengths (uniform) and scales.
+pub fn scale_loaded(inputs: &ScaleInputs<'_>) -> Result<ScaleOutcome> {
+    let mut notes = Vec::new();
+    let mesh = inputs.mesh;
+    let source = snap(mesh, inputs.source_landmarks, "--source-landmarks")?;
+    notes.extend(source.warning_notes("--source-landmarks"));
+    let mut target = inputs.target_landmarks.cloned();
+    let mut target_snapped = None;
+    if let (Some(tm), Some(t)) = (inputs.target_mesh, &target) {
+        let s = snap(tm, t, "--target-landmarks")?;
+        notes.extend(s.warning_notes("--target-landmarks"));
+        target = Some(s.set.clone());
+        target_snapped = Some(s);
+    } else if inputs.target_mesh.is_some() {
+        return Err(PipelineError::input(
+            "--target-mesh needs --target-landmarks (the landmarks on that mesh)",
+        ));
+    }
+    let pair = inputs.reference_pair;
+    let (mut source_reference, mut target_reference) = (None, None);
+    if inputs.method == ScaleMethod::Uniform {
+        source_reference = Some(reference_length(mesh, &source, pair, "source mesh")?);
+        target_reference = match (inputs.reference_length, inputs.target_mesh, &target_snapped) {
+            (Some(r), _, _) => Some(r),
+            (None, Some(tm), Some(ts)) => Some(reference_length(tm, ts, pair, "target mesh")?),
+            _ => return Err(PipelineError::input(
+                "uniform scaling needs a target reference length: give --reference-length MM, or --target-mesh with --target-landmarks to measure it",
+            )),
+        };
+    } else if target.is_none() {
+        return Err(PipelineError::input(format!(
+            "{} scaling needs --target-landmarks (use --method uniform with --reference-length for a length alone)",
+            inputs.method.name()
+        )));
+    }
+    let job = ScaleJob {
+        mesh,
+        source: &source,
+        target: target.as_ref(),
+        source_reference,
+        target_reference,
+        third: inputs.growth_third,
+        tps_lambda: inputs.tps_lambda,
+    };
+    let scaled = scale_with(&job, inputs.method)?;
+    let (scale, growth) = match &scaled.warp {
+        Warp::Linear(t) => (t.scale, t.growth.clone()),
+        Warp::Tps(_) => (None, None),
+    };
+    let landmark_rms = match (inputs.method, &target) {
+        (ScaleMethod::Similarity | ScaleMethod::Affine | ScaleMethod::Tps, Some(t)) => {
+            landmark_rms(&scaled.landmarks, t)
+        }
+        _ => None,
+    };
+    let transform =
+        serde_json::from_str(&scaled.warp.to_json_string()).unwrap_or(serde_json::Value::Null);
+    Ok(ScaleOutcome {
+        method: inputs.method.name(),
+        vertices: scaled.mesh.vertex_count(),
+        faces: scaled.mesh.face_count(),
+        scale,
+        reference_pair: (inputs.method == ScaleMethod::Uniform).then(|| pair.clone()),
+        source_reference,
+        target_reference,
+        growth,
+        landmark_rms,
+        source_snap_max_offset: source.max_offset,
+        transform,
+        scaled,
+        notes,
+    })
+}
+
 /// Reads the inputs, scales, writes the outputs.
 pub fn scale(options: &ScaleOptions) -> Result<ScaleReport> {
     let mut notes = Vec::new();
@@ -238,13 +371,11 @@ pub fn scale(options: &ScaleOptions) -> Result<ScaleReport> {
         },
     )?;
     notes.extend(src.notes);
-    let source = snap(&mesh, &src.set, "--source-landmarks")?;
-    notes.extend(source.warning_notes("--source-landmarks"));
     let target_mesh = match &options.target_mesh {
         Some(p) => Some(load_mesh(p, "--target-mesh")?),
         None => None,
     };
-    let mut target = match &options.target_landmarks {
+    let target = match &options.target_landmarks {
         Some(p) => {
             let t = load_landmarks(
                 p,
@@ -260,81 +391,46 @@ pub fn scale(options: &ScaleOptions) -> Result<ScaleReport> {
         }
         None => None,
     };
-    let mut target_snapped = None;
-    if let (Some(tm), Some(t)) = (&target_mesh, &target) {
-        let s = snap(tm, t, "--target-landmarks")?;
-        notes.extend(s.warning_notes("--target-landmarks"));
-        target = Some(s.set.clone());
-        target_snapped = Some(s);
-    } else if target_mesh.is_some() {
-        return Err(PipelineError::input(
-            "--target-mesh needs --target-landmarks (the landmarks on that mesh)",
-        ));
-    }
-    let pair = &options.reference_pair;
-    let (mut source_reference, mut target_reference) = (None, None);
-    if options.method == ScaleMethod::Uniform {
-        source_reference = Some(reference_length(&mesh, &source, pair, "source mesh")?);
-        target_reference = match (options.reference_length, &target_mesh, &target_snapped) {
-            (Some(r), _, _) => Some(r),
-            (None, Some(tm), Some(ts)) => Some(reference_length(tm, ts, pair, "target mesh")?),
-            _ => return Err(PipelineError::input(
-                "uniform scaling needs a target reference length: give --reference-length MM, or --target-mesh with --target-landmarks to measure it",
-            )),
-        };
-    } else if target.is_none() {
-        return Err(PipelineError::input(format!(
-            "{} scaling needs --target-landmarks (use --method uniform with --reference-length for a length alone)",
-            options.method.name()
-        )));
-    }
-    let job = ScaleJob {
+    let outcome = scale_loaded(&ScaleInputs {
         mesh: &mesh,
-        source: &source,
-        target: target.as_ref(),
-        source_reference,
-        target_reference,
-        third: options.growth_third,
+        source_landmarks: &src.set,
+        target_landmarks: target.as_ref(),
+        target_mesh: target_mesh.as_ref(),
+        method: options.method,
+        reference_length: options.reference_length,
+        reference_pair: &options.reference_pair,
+        growth_third: options.growth_third,
         tps_lambda: options.tps_lambda,
-    };
-    let scaled = scale_with(&job, options.method)?;
+    })?;
+    notes.extend(outcome.notes);
+    let scaled = &outcome.scaled;
     gnathos_io::write_mesh(
         &options.output,
         &scaled.mesh,
         &gnathos_io::WriteOptions::default(),
     )?;
-    let text = scaled.warp.to_json_string();
     if let Some(t) = &options.transform {
+        let text = scaled.warp.to_json_string();
         gnathos_io::write_atomic(t, text.as_bytes())?;
     }
     if let Some(p) = &options.output_landmarks {
         write_landmark_set(p, &scaled.landmarks)?;
     }
-    let (scale, growth) = match &scaled.warp {
-        Warp::Linear(t) => (t.scale, t.growth.clone()),
-        Warp::Tps(_) => (None, None),
-    };
-    let landmark_rms = match (options.method, &target) {
-        (ScaleMethod::Similarity | ScaleMethod::Affine | ScaleMethod::Tps, Some(t)) => {
-            landmark_rms(&scaled.landmarks, t)
-        }
-        _ => None,
-    };
     Ok(ScaleReport {
-        method: options.method.name(),
+        method: outcome.method,
         source_mesh: options.source_mesh.display().to_string(),
         output: options.output.display().to_string(),
         transform_file: options.transform.as_ref().map(|p| p.display().to_string()),
-        vertices: scaled.mesh.vertex_count(),
-        faces: scaled.mesh.face_count(),
-        scale,
-        reference_pair: (options.method == ScaleMethod::Uniform).then(|| pair.clone()),
-        source_reference,
-        target_reference,
-        growth,
-        landmark_rms,
-        source_snap_max_offset: source.max_offset,
-        transform: serde_json::from_str(&text).unwrap_or(serde_json::Value::Null),
+        vertices: outcome.vertices,
+        faces: outcome.faces,
+        scale: outcome.scale,
+        reference_pair: outcome.reference_pair,
+        source_reference: outcome.source_reference,
+        target_reference: outcome.target_reference,
+        growth: outcome.growth,
+        landmark_rms: outcome.landmark_rms,
+        source_snap_max_offset: outcome.source_snap_max_offset,
+        transform: outcome.transform,
         notes,
     })
 }

@@ -86,6 +86,98 @@ pub struct TransferReport {
     pub notes: Vec<String>,
 }
 
+/// The result of [`transfer_loaded`]: the landmarks placed on the target and the figures
+/// of [`TransferReport`] (same keys, without the file names).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TransferOutcome {
+    /// Scale of the similarity stage.
+    pub similarity_scale: Option<f64>,
+    /// Symmetric RMS after the similarity stage, mm.
+    pub similarity_rms: f64,
+    /// Symmetric RMS at the end, mm.
+    pub final_rms: f64,
+    /// Index of the chosen start.
+    pub chosen_hypothesis: usize,
+    /// RMS of the runner-up start over the chosen one's.
+    pub runner_up_ratio: f64,
+    /// RMS of the landmark residuals, mm.
+    pub residual_rms: f64,
+    /// Largest landmark residual, mm.
+    pub residual_max: f64,
+    /// The template's superior direction in the target frame.
+    pub superior_in_target: [f64; 3],
+    /// Left/right check, when possible.
+    pub side_check: Option<SideCheck>,
+    /// The final map as JSON.
+    pub target_from_template: serde_json::Value,
+    /// Every transferred landmark.
+    pub landmarks: Vec<LandmarkReport>,
+    /// The transferred set (on the target surface).
+    #[serde(skip)]
+    pub set: gnathos_mesh::LandmarkSet,
+}
+
+/// Registers `template` (with its landmarks `set`) onto `target` and places the landmarks
+/// there (the Python package's `transfer_landmarks`; [`transfer`] reads and writes the files
+/// around it). `target_name` names the target in messages; `no_affine` skips the affine
+/// refinement; `samples` is the number of ICP samples per mesh.
+pub fn transfer_loaded(
+    template: &gnathos_mesh::TriMesh,
+    set: &gnathos_mesh::LandmarkSet,
+    target: &gnathos_mesh::TriMesh,
+    target_name: &str,
+    no_affine: bool,
+    samples: usize,
+    progress: &dyn Progress,
+) -> Result<TransferOutcome> {
+    let fit_options = TransferOptions {
+        max_samples: samples,
+        affine_iterations: if no_affine {
+            0
+        } else {
+            TransferOptions::default().affine_iterations
+        },
+        ..TransferOptions::default()
+    };
+    progress.stage(1, 1, "registering the template");
+    let result = transfer_landmarks(template, set, target, &fit_options)?;
+    progress.finish();
+    let up = result.map_direction(&Vector3::z());
+    let side_check = check_sides(
+        &result.landmarks,
+        &Scheme::paper31(),
+        Some(target),
+        &SideCheckOptions {
+            up: Some(up),
+            ..SideCheckOptions::default()
+        },
+        target_name,
+    )
+    .ok();
+    Ok(TransferOutcome {
+        similarity_scale: result.similarity.scale,
+        similarity_rms: result.similarity_rms,
+        final_rms: result.final_rms,
+        chosen_hypothesis: result.chosen,
+        runner_up_ratio: result.runner_up_ratio(),
+        residual_rms: result.residual_rms(),
+        residual_max: result.residual_max(),
+        superior_in_target: [up.x, up.y, up.z],
+        side_check,
+        target_from_template: result.target_from_template.to_json_value(),
+        landmarks: result
+            .transferred
+            .iter()
+            .map(|t| LandmarkReport {
+                id: t.id.clone(),
+                position: [t.position.x, t.position.y, t.position.z],
+                residual: t.residual,
+            })
+            .collect(),
+        set: result.landmarks,
+    })
+}
+
 /// Reads the inputs, transfers, writes the landmark file.
 pub fn transfer(
     options: &TransferLandmarksOptions,
@@ -114,37 +206,23 @@ pub fn transfer(
             )
         })?,
     };
-    let fit_options = TransferOptions {
-        max_samples: options.samples,
-        affine_iterations: if options.no_affine {
-            0
-        } else {
-            TransferOptions::default().affine_iterations
-        },
-        ..TransferOptions::default()
-    };
-    progress.stage(1, 1, "registering the template");
-    let result = transfer_landmarks(&template, &set, &target, &fit_options).with_context(|| {
+    let outcome = transfer_loaded(
+        &template,
+        &set,
+        &target,
+        &options.mesh.display().to_string(),
+        options.no_affine,
+        options.samples,
+        progress,
+    )
+    .with_context(|| {
         format!(
             "transferring {} onto {}",
             options.template_landmarks.display(),
             options.mesh.display()
         )
     })?;
-    progress.finish();
-    let up = result.map_direction(&Vector3::z());
-    let side_check = check_sides(
-        &result.landmarks,
-        &Scheme::paper31(),
-        Some(&target),
-        &SideCheckOptions {
-            up: Some(up),
-            ..SideCheckOptions::default()
-        },
-        &options.mesh.display().to_string(),
-    )
-    .ok();
-    let mut landmarks = result.landmarks.clone();
+    let mut landmarks = outcome.set;
     if let Some(f) = &options.declare_frame {
         landmarks.frame = Some(
             f.parse::<Frame>()
@@ -167,25 +245,17 @@ pub fn transfer(
         template_mesh: options.template_mesh.display().to_string(),
         mesh: options.mesh.display().to_string(),
         output: options.output.display().to_string(),
-        similarity_scale: result.similarity.scale,
-        similarity_rms: result.similarity_rms,
-        final_rms: result.final_rms,
-        chosen_hypothesis: result.chosen,
-        runner_up_ratio: result.runner_up_ratio(),
-        residual_rms: result.residual_rms(),
-        residual_max: result.residual_max(),
-        superior_in_target: [up.x, up.y, up.z],
-        side_check,
-        target_from_template: result.target_from_template.to_json_value(),
-        landmarks: result
-            .transferred
-            .iter()
-            .map(|t| LandmarkReport {
-                id: t.id.clone(),
-                position: [t.position.x, t.position.y, t.position.z],
-                residual: t.residual,
-            })
-            .collect(),
+        similarity_scale: outcome.similarity_scale,
+        similarity_rms: outcome.similarity_rms,
+        final_rms: outcome.final_rms,
+        chosen_hypothesis: outcome.chosen_hypothesis,
+        runner_up_ratio: outcome.runner_up_ratio,
+        residual_rms: outcome.residual_rms,
+        residual_max: outcome.residual_max,
+        superior_in_target: outcome.superior_in_target,
+        side_check: outcome.side_check,
+        target_from_template: outcome.target_from_template,
+        landmarks: outcome.landmarks,
         notes,
     })
 }

@@ -579,20 +579,36 @@ pub fn validate(
     out: &Path,
     progress: &dyn Progress,
 ) -> Result<ValidationReport> {
+    // Option checks first, then the folder, then the (long) computation.
+    validate_options(options)?;
+    crate::outputs::prepare_output_dir(out)?;
+    let report = validate_report(options, progress)?;
+    write_tables(out, &report.rows, &report.summary)?;
+    crate::outputs::write_manifest(out, "validate")?;
+    Ok(report)
+}
+
+fn validate_options(options: &ValidateOptions) -> Result<()> {
     if options.methods.is_empty() {
         return Err(PipelineError::input(
             "--methods is empty; give e.g. uniform,tps",
         ));
     }
-    check_tolerance(options.tolerance)?;
-    crate::outputs::prepare_output_dir(out)?;
+    check_tolerance(options.tolerance)
+}
+
+/// Validates every ordered pair × method and returns what `gnathos validate --json` prints,
+/// writing nothing (the Python package's `validate`; [`validate`] also writes the tables).
+pub fn validate_report(
+    options: &ValidateOptions,
+    progress: &dyn Progress,
+) -> Result<ValidationReport> {
+    validate_options(options)?;
     let Computed {
         rows,
         summary,
         reference_pair,
     } = compute(options, progress)?;
-    write_tables(out, &rows, &summary)?;
-    crate::outputs::write_manifest(out, "validate")?;
     let best = summary.iter().find(|s| s.best).map(|s| s.method);
     Ok(ValidationReport {
         study: options.study.display().to_string(),

@@ -38,6 +38,7 @@
 pub(crate) mod engine;
 mod queue;
 
+use std::borrow::Cow;
 use std::cell::RefCell;
 
 use gnathos_mesh::{SurfacePoint, TriMesh};
@@ -55,7 +56,7 @@ thread_local! {
 /// reuses them. Queries are `&self` and may run in parallel.
 #[derive(Debug)]
 pub struct ExactSolver<'m> {
-    mesh: &'m TriMesh,
+    mesh: Cow<'m, TriMesh>,
     geo: Geometry,
 }
 
@@ -72,15 +73,29 @@ impl<'m> ExactSolver<'m> {
     /// Precomputes the per-mesh data.
     pub fn new(mesh: &'m TriMesh) -> Self {
         Self {
-            mesh,
             geo: Geometry::new(mesh),
+            mesh: Cow::Borrowed(mesh),
         }
     }
 
     /// The mesh this solver works on.
-    pub fn mesh(&self) -> &'m TriMesh {
-        self.mesh
+    pub fn mesh(&self) -> &TriMesh {
+        &self.mesh
     }
+}
+
+impl ExactSolver<'static> {
+    /// A solver that owns its mesh (for holders that cannot keep a borrow alive, such as a
+    /// Python object); otherwise the same as [`ExactSolver::new`].
+    pub fn owning(mesh: TriMesh) -> Self {
+        Self {
+            geo: Geometry::new(&mesh),
+            mesh: Cow::Owned(mesh),
+        }
+    }
+}
+
+impl<'m> ExactSolver<'m> {
 
     /// Number of pseudo-source vertices (saddles, boundary and non-manifold vertices).
     pub fn pseudo_source_count(&self) -> usize {
@@ -97,11 +112,11 @@ impl<'m> ExactSolver<'m> {
         sources
             .iter()
             .map(|s| {
-                check_point(self.mesh, s)?;
+                check_point(&self.mesh, s)?;
                 Ok(Source {
                     face: s.face,
                     bary: normalized(s.bary),
-                    vertex: s.as_vertex(self.mesh, 1e-12),
+                    vertex: s.as_vertex(&self.mesh, 1e-12),
                 })
             })
             .collect()
@@ -122,7 +137,7 @@ impl<'m> ExactSolver<'m> {
         Ok(WORKSPACE.with(|ws| {
             let mut ws = ws.borrow_mut();
             ws.set_targets(&self.geo, Vec::new());
-            ws.run(&self.geo, self.mesh, &src, false, false, f64::INFINITY);
+            ws.run(&self.geo, &self.mesh, &src, false, false, f64::INFINITY);
             let stats = PropagationStats {
                 windows_created: ws.created,
                 windows_propagated: ws.propagated,
@@ -139,7 +154,7 @@ impl<'m> ExactSolver<'m> {
                 Workspace::new_target(
                     t.face,
                     normalized(t.bary),
-                    t.as_vertex(self.mesh, 1e-12),
+                    t.as_vertex(&self.mesh, 1e-12),
                     !ok,
                 )
             })
@@ -178,7 +193,7 @@ impl<'m> ExactSolver<'m> {
     ) -> Result<Vec<f64>, GeodesicError> {
         let src = self.sources(sources)?;
         for t in targets {
-            check_point(self.mesh, t)?;
+            check_point(&self.mesh, t)?;
         }
         let comp = self.mesh.topology().face_component();
         let ok: Vec<bool> = targets
@@ -192,9 +207,9 @@ impl<'m> ExactSolver<'m> {
         Ok(WORKSPACE.with(|ws| {
             let mut ws = ws.borrow_mut();
             ws.set_targets(&self.geo, tg);
-            ws.run(&self.geo, self.mesh, &src, true, false, limit);
+            ws.run(&self.geo, &self.mesh, &src, true, false, limit);
             (0..targets.len())
-                .map(|i| ws.target_value(&self.geo, self.mesh, i).0)
+                .map(|i| ws.target_value(&self.geo, &self.mesh, i).0)
                 .collect()
         }))
     }
@@ -202,9 +217,9 @@ impl<'m> ExactSolver<'m> {
     /// Exact distance between two surface points (early exit). Errors when they lie on
     /// different connected components.
     pub fn distance(&self, from: &SurfacePoint, to: &SurfacePoint) -> Result<f64, GeodesicError> {
-        check_point(self.mesh, from)?;
-        check_point(self.mesh, to)?;
-        check_same_component(self.mesh, &[*from, *to])?;
+        check_point(&self.mesh, from)?;
+        check_point(&self.mesh, to)?;
+        check_same_component(&self.mesh, &[*from, *to])?;
         Ok(self.distances_to(from, std::slice::from_ref(to))?[0])
     }
 
@@ -214,7 +229,7 @@ impl<'m> ExactSolver<'m> {
     pub fn field(&self, sources: &[SurfacePoint]) -> Result<ExactField<'_, 'm>, GeodesicError> {
         let src = self.sources(sources)?;
         let mut ws = Workspace::default();
-        ws.run(&self.geo, self.mesh, &src, false, true, f64::INFINITY);
+        ws.run(&self.geo, &self.mesh, &src, false, true, f64::INFINITY);
         Ok(ExactField::new(self, src, ws))
     }
 
@@ -225,12 +240,12 @@ impl<'m> ExactSolver<'m> {
         to: &SurfacePoint,
     ) -> Result<ExactField<'_, 'm>, GeodesicError> {
         let src = self.sources(std::slice::from_ref(from))?;
-        check_point(self.mesh, to)?;
-        check_same_component(self.mesh, &[*from, *to])?;
+        check_point(&self.mesh, to)?;
+        check_same_component(&self.mesh, &[*from, *to])?;
         let mut ws = Workspace::default();
         let tg = self.targets(std::slice::from_ref(to), &[true]);
         ws.set_targets(&self.geo, tg);
-        ws.run(&self.geo, self.mesh, &src, true, true, f64::INFINITY);
+        ws.run(&self.geo, &self.mesh, &src, true, true, f64::INFINITY);
         Ok(ExactField::new(self, src, ws))
     }
 }

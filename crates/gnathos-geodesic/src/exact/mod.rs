@@ -310,7 +310,7 @@ impl<'s, 'm> ExactField<'s, 'm> {
 
     /// Exact distance at a surface point, with where it came from.
     pub(crate) fn evaluate(&self, p: &SurfacePoint) -> (f64, Origin, [f64; 3]) {
-        let mesh = self.solver.mesh;
+        let mesh: &TriMesh = &self.solver.mesh;
         let bary = normalized(p.bary);
         if let Some(v) = p.as_vertex(mesh, 1e-12) {
             return (self.ws.dist[v as usize], Origin::Vertex(v), bary);
@@ -359,13 +359,13 @@ impl<'s, 'm> ExactField<'s, 'm> {
 
     /// Exact distance at any surface point (inside a face: from the windows crossing it).
     pub fn distance_at(&self, p: &SurfacePoint) -> Result<f64, GeodesicError> {
-        check_point(self.solver.mesh, p)?;
+        check_point(&self.solver.mesh, p)?;
         Ok(self.evaluate(p).0)
     }
 
     /// The shortest path from the nearest source to `p`.
     pub fn path_to(&self, p: &SurfacePoint) -> Result<crate::path::GeodesicPath, GeodesicError> {
-        check_point(self.solver.mesh, p)?;
+        check_point(&self.solver.mesh, p)?;
         crate::path::trace(self, p)
     }
 

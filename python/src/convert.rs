@@ -15,6 +15,7 @@ use numpy::{
     PyUntypedArrayMethods,
 };
 use pyo3::prelude::*;
+use pyo3::exceptions::PyRuntimeError;
 use pyo3::types::{PyDict, PyList, PySequence, PyString, PyTuple};
 
 use crate::errors::{input, IntoPy};
@@ -462,7 +463,12 @@ pub fn surface_points(mesh: &TriMesh, obj: &Bound<'_, PyAny>, name: &str) -> PyR
         .collect()
 }
 
-/// A serde value as Python objects (dicts, lists, floats; NaN stays NaN).
+/// A serde value as the Python objects `json.loads` would make of the CLI's `--json` output:
+/// dicts, lists (also for Rust tuples and arrays, which pythonize would make tuples), floats,
+/// and `None` where the JSON has `null` (NaN included, as serde_json writes it). Going through
+/// [`serde_json::Value`] keeps the keys and shapes identical to the command's output.
 pub fn to_python<'py, T: serde::Serialize>(py: Python<'py>, value: &T) -> PyResult<Bound<'py, PyAny>> {
-    pythonize::pythonize(py, value).map_err(|e| PyErr::from(e))
+    let json = serde_json::to_value(value)
+        .map_err(|e| PyRuntimeError::new_err(format!("internal: result not serialisable: {e}")))?;
+    pythonize::pythonize(py, &json).map_err(PyErr::from)
 }

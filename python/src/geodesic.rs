@@ -223,7 +223,7 @@ impl HeatGeodesic {
 
     fn __repr__(&self) -> String {
         format!(
-            "HeatGeodesic(vertices={}, faces={}, time_step={:.4g})",
+            "HeatGeodesic(vertices={}, faces={}, time_step={:.4e})",
             self.mesh.vertex_count(),
             self.mesh.face_count(),
             self.solver.time_step()

@@ -12,7 +12,7 @@ use gnathos_mesh::{Frame, Units};
 use gnathos_morpho::scheme::Scheme;
 use gnathos_pipeline::inputs::{load_landmarks, load_mesh_plain, LoadOptions};
 use gnathos_pipeline::PipelineError;
-use numpy::{PyArray1, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods};
+use numpy::{PyArray1, PyArrayDescrMethods, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 

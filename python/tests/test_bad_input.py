@@ -47,7 +47,7 @@ def test_faces_bool_dtype(grid):
     check_input_error(lambda: gnathos.ExactGeodesic(V, F > 3), "F", "integer")
 
 
-@pytest.mark.parametrize("bad", [len, lambda n: -1, lambda n: n + 1000])
+@pytest.mark.parametrize("bad", [lambda n: n, lambda n: -1, lambda n: n + 1000], ids=["n", "minus-one", "n-plus-1000"])
 def test_faces_out_of_range(grid, bad):
     V, F = grid
     F = F.copy()
@@ -154,7 +154,8 @@ def test_landmark_inputs(grid):
     check_input_error(lambda: gnathos.measure(V, F, (["1", "2"], np.zeros((3, 3)))), "2 ids but X has 3 rows")
     check_input_error(lambda: gnathos.measure(V, F, 42), "expected a dict")
     check_input_error(lambda: gnathos.measure(V, F, {"1": [0, 0, 0]}, method="magic"), "method")
-    with pytest.raises(gnathos.SchemeError):
+    # Not a built-in scheme name, so a scheme TOML path that does not exist: named in the error.
+    with pytest.raises((gnathos.SchemeError, gnathos.IoError), match="no-such-scheme"):
         gnathos.measure(V, F, {"1": [0, 0, 0]}, scheme="no-such-scheme")
 
 

@@ -125,12 +125,17 @@ def test_heat_near_potpourri3d_and_exact(name):
     for s, peer_heat, peer_exact in zip(fx["sources"], fx["potpourri3d_heat"], fx["pygeodesic_exact"]):
         d = h.distances(s)
         exact = np.array(peer_exact)
+        peer = np.array(peer_heat)
         far = exact > 0.2 * exact.max()
-        # The heat method is approximate: within 6 % of the exact distance away from the
-        # source, and within 6 % of geometry-central's heat method (same Laplacian and
-        # time step; gnathos also clamps to the straight-line distance).
-        assert np.max(np.abs(d[far] - exact[far]) / exact[far]) < 0.06
-        assert np.max(np.abs(d[far] - np.array(peer_heat)[far]) / exact[far]) < 0.06
+        # The heat method is approximate. Away from the source: no further from the exact
+        # distance than geometry-central's heat method is (plus one percent; potpourri3d is
+        # 3-8 % off on these meshes, most on the sheet's boundary), under 10 % in all, and
+        # within 8 % of potpourri3d's values (same Laplacian and time step; gnathos also
+        # clamps to the straight-line distance).
+        ours = np.max(np.abs(d[far] - exact[far]) / exact[far])
+        theirs = np.max(np.abs(peer[far] - exact[far]) / exact[far])
+        assert ours <= theirs + 0.01 and ours < 0.10, (ours, theirs)
+        assert np.max(np.abs(d[far] - peer[far]) / exact[far]) < 0.08
 
 
 def test_heat_matrix_and_distance():

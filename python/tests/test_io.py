@@ -104,14 +104,20 @@ def test_landmarks_round_trip(tmp_path, fmt, ext):
     ids = ["1", "2", "7L", "7R"]
     X = np.array([[1.5, -2.0, 3.25], [0.0, 4.0, -1.0], [np.nan] * 3, [10.125, 2.0, 0.5]])
     path = tmp_path / f"lm.{ext}"
-    gnathos.write_landmarks(path, (ids, X), format=fmt)
+    gnathos.write_landmarks(path, (ids, X), format=fmt, frame="RAS", units="mm")
     got = gnathos.read_landmarks(path)
+    if fmt == "tps":
+        # TPS has no landmark names: the rows come back in order, numbered from 1.
+        assert list(got) == ["1", "2", "3", "4"]
+        got = dict(zip(ids, got.values()))
     assert list(got)[: len(ids)] == ids or set(got) >= {"1", "2", "7R"}
     for i, k in enumerate(ids):
         if k == "7L" and k not in got:
             continue  # formats without a missing marker may drop it
         np.testing.assert_allclose(got[k], X[i], atol=1e-6, equal_nan=True)
     got_ids, got_X = gnathos.read_landmarks_array(path)
+    if fmt == "tps":
+        got_ids = ids
     for i, k in enumerate(ids):
         if k in got_ids:
             np.testing.assert_allclose(got_X[got_ids.index(k)], X[i], atol=1e-6, equal_nan=True)

@@ -11,11 +11,10 @@
 use gnathos_mesh::nalgebra::Point3;
 use gnathos_mesh::{LandmarkSet, SurfacePoint, TriMesh};
 use numpy::{
-    PyArray1, PyArray2, PyArrayDescrMethods, PyArrayMethods, PyUntypedArray,
-    PyUntypedArrayMethods,
+    PyArray1, PyArray2, PyArrayDescrMethods, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods,
 };
-use pyo3::prelude::*;
 use pyo3::exceptions::PyRuntimeError;
+use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PySequence, PyString, PyTuple};
 
 use crate::errors::{input, IntoPy};
@@ -30,7 +29,9 @@ fn as_array<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<Bound<'py, PyU
     let converted = np.getattr("asarray")?.call1((obj,)).map_err(|e| {
         input(
             py,
-            format!("{name}: expected an array-like of numbers, and numpy could not convert it: {e}"),
+            format!(
+                "{name}: expected an array-like of numbers, and numpy could not convert it: {e}"
+            ),
         )
     })?;
     converted
@@ -61,7 +62,8 @@ fn as_f64<'py>(a: &Bound<'py, PyUntypedArray>, name: &str) -> PyResult<Bound<'py
     if a.cast::<PyArray1<f64>>().is_ok() || a.cast::<PyArray2<f64>>().is_ok() {
         return Ok(a.clone());
     }
-    Ok(a.call_method1("astype", ("float64",))?.cast_into::<PyUntypedArray>()?)
+    Ok(a.call_method1("astype", ("float64",))?
+        .cast_into::<PyUntypedArray>()?)
 }
 
 /// Reads an (n, 3) real array into rows.
@@ -102,7 +104,10 @@ pub fn vector(obj: &Bound<'_, PyAny>, name: &str, len: Option<usize>) -> PyResul
             Some(n) => format!("({n},)"),
             None => "(n,)".into(),
         };
-        return Err(input(py, format!("{name}: shape {shape:?}; expected {want}")));
+        return Err(input(
+            py,
+            format!("{name}: shape {shape:?}; expected {want}"),
+        ));
     }
     let a = as_f64(&a, name)?;
     let a = a.cast::<PyArray1<f64>>()?.readonly();
@@ -179,11 +184,7 @@ pub fn vertices_out<'py>(py: Python<'py>, mesh: &TriMesh) -> PyResult<Bound<'py,
 
 /// `F` as an (m, 3) int64 array.
 pub fn faces_out<'py>(py: Python<'py>, mesh: &TriMesh) -> PyResult<Bound<'py, PyAny>> {
-    let flat: Vec<i64> = mesh
-        .faces()
-        .iter()
-        .flat_map(|f| f.map(i64::from))
-        .collect();
+    let flat: Vec<i64> = mesh.faces().iter().flat_map(|f| f.map(i64::from)).collect();
     Ok(PyArray1::from_vec(py, flat)
         .reshape([mesh.face_count(), 3])?
         .into_any())
@@ -213,10 +214,7 @@ pub fn matrix_out<'py>(py: Python<'py>, rows: Vec<Vec<f64>>) -> PyResult<Bound<'
 pub fn landmarks_out<'py>(py: Python<'py>, set: &LandmarkSet) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     for l in &set.landmarks {
-        let p = l
-            .position
-            .map(|p| [p.x, p.y, p.z])
-            .unwrap_or([f64::NAN; 3]);
+        let p = l.position.map(|p| [p.x, p.y, p.z]).unwrap_or([f64::NAN; 3]);
         d.set_item(&l.id, PyArray1::from_vec(py, p.to_vec()))?;
     }
     Ok(d)
@@ -274,7 +272,10 @@ pub fn landmarks_in(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<(LandmarkSet
             return Err(input(py, format!("{name}: expected a dict {{id: (x, y, z)}}, an (ids, X) pair, or a landmark file path")));
         }
         let ids: Vec<String> = t.get_item(0)?.extract().map_err(|_| {
-            input(py, format!("{name}: the first item of (ids, X) must be a list of strings"))
+            input(
+                py,
+                format!("{name}: the first item of (ids, X) must be a list of strings"),
+            )
         })?;
         let rows = rows3_allow_nan(&t.get_item(1)?, &format!("{name} X"))?;
         if rows.len() != ids.len() {
@@ -294,7 +295,10 @@ pub fn landmarks_in(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<(LandmarkSet
     }
     let dup = set.duplicate_ids();
     if !dup.is_empty() {
-        return Err(input(py, format!("{name}: duplicate ids {}", dup.join(", "))));
+        return Err(input(
+            py,
+            format!("{name}: duplicate ids {}", dup.join(", ")),
+        ));
     }
     Ok((set, Vec::new()))
 }
@@ -305,7 +309,10 @@ fn rows3_allow_nan(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<[f64; 3]>
     let a = as_array(obj, name)?;
     let shape = a.shape().to_vec();
     if shape.len() != 2 || shape[1] != 3 {
-        return Err(input(py, format!("{name}: shape {shape:?}; expected (k, 3)")));
+        return Err(input(
+            py,
+            format!("{name}: shape {shape:?}; expected (k, 3)"),
+        ));
     }
     let a = as_f64(&a, name)?;
     let a = a.cast::<PyArray2<f64>>()?.readonly();
@@ -345,29 +352,41 @@ pub fn surface_point(mesh: &TriMesh, obj: &Bound<'_, PyAny>, name: &str) -> PyRe
             }
         }
     }
-    let is_pair = (obj.is_instance_of::<PyTuple>() || obj.is_instance_of::<PyList>())
-        && obj.len()? == 2
-        && {
+    let is_pair =
+        (obj.is_instance_of::<PyTuple>() || obj.is_instance_of::<PyList>()) && obj.len()? == 2 && {
             let second = obj.get_item(1)?;
             !second.is_instance_of::<PyString>() && second.cast::<PySequence>().is_ok()
                 || second.cast::<PyUntypedArray>().is_ok()
         };
     if is_pair {
         let face: i64 = obj.get_item(0)?.extract().map_err(|_| {
-            input(py, format!("{name}: a surface point is (face index, (b0, b1, b2))"))
+            input(
+                py,
+                format!("{name}: a surface point is (face index, (b0, b1, b2))"),
+            )
         })?;
-        let bary = vector(&obj.get_item(1)?, &format!("{name} barycentric weights"), Some(3))?;
+        let bary = vector(
+            &obj.get_item(1)?,
+            &format!("{name} barycentric weights"),
+            Some(3),
+        )?;
         if face < 0 || face as u64 >= mesh.face_count() as u64 {
             return Err(input(
                 py,
-                format!("{name}: face {face} does not exist (the mesh has {} faces)", mesh.face_count()),
+                format!(
+                    "{name}: face {face} does not exist (the mesh has {} faces)",
+                    mesh.face_count()
+                ),
             ));
         }
         let sum: f64 = bary.iter().sum();
         if bary.iter().any(|w| !w.is_finite() || *w < -1e-9) || (sum - 1.0).abs() > 1e-6 {
             return Err(input(
                 py,
-                format!("{name}: barycentric weights ({}, {}, {}) must be non-negative and sum to 1", bary[0], bary[1], bary[2]),
+                format!(
+                    "{name}: barycentric weights ({}, {}, {}) must be non-negative and sum to 1",
+                    bary[0], bary[1], bary[2]
+                ),
             ));
         }
         return Ok(Located {
@@ -385,7 +404,10 @@ pub fn surface_point(mesh: &TriMesh, obj: &Bound<'_, PyAny>, name: &str) -> PyRe
         )
     })?;
     if !p.iter().all(|x| x.is_finite()) {
-        return Err(input(py, format!("{name}: point ({}, {}, {}) is not finite", p[0], p[1], p[2])));
+        return Err(input(
+            py,
+            format!("{name}: point ({}, {}, {}) is not finite", p[0], p[1], p[2]),
+        ));
     }
     let hit = mesh
         .bvh()
@@ -415,7 +437,11 @@ fn vertex_point(py: Python<'_>, mesh: &TriMesh, v: i64, name: &str) -> PyResult<
 
 /// Several surface points: an integer array (k,) of vertices, a real array (k, 3) of 3D
 /// points, or a sequence of single points (any form [`surface_point`] takes).
-pub fn surface_points(mesh: &TriMesh, obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<SurfacePoint>> {
+pub fn surface_points(
+    mesh: &TriMesh,
+    obj: &Bound<'_, PyAny>,
+    name: &str,
+) -> PyResult<Vec<SurfacePoint>> {
     let py = obj.py();
     if let Ok(arr) = obj.cast::<PyUntypedArray>() {
         let (kind, dtype) = dtype_of(arr);
@@ -454,9 +480,9 @@ pub fn surface_points(mesh: &TriMesh, obj: &Bound<'_, PyAny>, name: &str) -> PyR
             }
         }
     }
-    let seq = obj.cast::<PySequence>().map_err(|_| {
-        input(py, format!("{name}: expected a sequence of surface points"))
-    })?;
+    let seq = obj
+        .cast::<PySequence>()
+        .map_err(|_| input(py, format!("{name}: expected a sequence of surface points")))?;
     let n = seq.len()?;
     (0..n)
         .map(|i| Ok(surface_point(mesh, &seq.get_item(i)?, &format!("{name}[{i}]"))?.point))
@@ -467,7 +493,10 @@ pub fn surface_points(mesh: &TriMesh, obj: &Bound<'_, PyAny>, name: &str) -> PyR
 /// dicts, lists (also for Rust tuples and arrays, which pythonize would make tuples), floats,
 /// and `None` where the JSON has `null` (NaN included, as serde_json writes it). Going through
 /// [`serde_json::Value`] keeps the keys and shapes identical to the command's output.
-pub fn to_python<'py, T: serde::Serialize>(py: Python<'py>, value: &T) -> PyResult<Bound<'py, PyAny>> {
+pub fn to_python<'py, T: serde::Serialize>(
+    py: Python<'py>,
+    value: &T,
+) -> PyResult<Bound<'py, PyAny>> {
     let json = serde_json::to_value(value)
         .map_err(|e| PyRuntimeError::new_err(format!("internal: result not serialisable: {e}")))?;
     pythonize::pythonize(py, &json).map_err(PyErr::from)

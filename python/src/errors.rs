@@ -104,9 +104,7 @@ fn make_class<'py>(
     namespace.set_item("__doc__", doc)?;
     namespace.set_item("__module__", "gnathos")?;
     let builtins = py.import("builtins")?;
-    let class = builtins
-        .getattr("type")?
-        .call1((name, bases, namespace))?;
+    let class = builtins.getattr("type")?.call1((name, bases, namespace))?;
     Ok(class.cast_into::<PyType>()?)
 }
 

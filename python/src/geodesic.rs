@@ -4,7 +4,6 @@
 // (`V`, `F`, `target_V`, ...): PyO3 takes them from the Rust parameter names.
 #![allow(non_snake_case)]
 
-
 use gnathos_geodesic::exact::{self, ExactSolver};
 use gnathos_geodesic::heat::{self, HeatOptions, HeatSolver};
 use gnathos_geodesic::path;
@@ -21,7 +20,11 @@ fn geo<T>(r: Result<T, gnathos_geodesic::GeodesicError>) -> Result<T, PipelineEr
 
 /// `(face, array([b0, b1, b2]), offset)` of a point.
 fn snap_out<'py>(py: Python<'py>, l: Located) -> PyResult<Bound<'py, PyAny>> {
-    Ok((l.point.face, convert::vector_out(py, l.point.bary.to_vec()), l.offset)
+    Ok((
+        l.point.face,
+        convert::vector_out(py, l.point.bary.to_vec()),
+        l.offset,
+    )
         .into_pyobject(py)?
         .into_any())
 }
@@ -79,21 +82,34 @@ impl ExactGeodesic {
     }
 
     /// Exact distance from ``source`` to every vertex: array (n,).
-    fn distances<'py>(&self, py: Python<'py>, source: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    fn distances<'py>(
+        &self,
+        py: Python<'py>,
+        source: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let s = convert::surface_point(self.mesh(), source, "source")?.point;
         let d = py.detach(|| geo(self.solver.distances(&[s]))).py_err(py)?;
         Ok(convert::vector_out(py, d))
     }
 
     /// Exact distance from the nearest of ``sources`` to every vertex: array (n,).
-    fn distances_multisource<'py>(&self, py: Python<'py>, sources: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    fn distances_multisource<'py>(
+        &self,
+        py: Python<'py>,
+        sources: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let s = convert::surface_points(self.mesh(), sources, "sources")?;
         let d = py.detach(|| geo(self.solver.distances(&s))).py_err(py)?;
         Ok(convert::vector_out(py, d))
     }
 
     /// Exact distance between two points (propagation stops once ``b`` is reached).
-    fn distance(&self, py: Python<'_>, a: &Bound<'_, PyAny>, b: &Bound<'_, PyAny>) -> PyResult<f64> {
+    fn distance(
+        &self,
+        py: Python<'_>,
+        a: &Bound<'_, PyAny>,
+        b: &Bound<'_, PyAny>,
+    ) -> PyResult<f64> {
         let a = convert::surface_point(self.mesh(), a, "a")?.point;
         let b = convert::surface_point(self.mesh(), b, "b")?.point;
         py.detach(|| geo(self.solver.distance(&a, &b))).py_err(py)
@@ -101,18 +117,31 @@ impl ExactGeodesic {
 
     /// The shortest path from ``a`` to ``b`` as a polyline on the surface: array (k, 3),
     /// first row at ``a``, last at ``b``; its length equals ``distance(a, b)``.
-    fn path<'py>(&self, py: Python<'py>, a: &Bound<'py, PyAny>, b: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    fn path<'py>(
+        &self,
+        py: Python<'py>,
+        a: &Bound<'py, PyAny>,
+        b: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let a = convert::surface_point(self.mesh(), a, "a")?.point;
         let b = convert::surface_point(self.mesh(), b, "b")?.point;
-        let p = py.detach(|| geo(path::path(&self.solver, &a, &b))).py_err(py)?;
+        let p = py
+            .detach(|| geo(path::path(&self.solver, &a, &b)))
+            .py_err(py)?;
         convert::points_out(py, &p.points)
     }
 
     /// Symmetric matrix (k, k) of exact distances between every pair of ``points`` (an
     /// integer array of vertices, a (k, 3) array of 3D points, or a list of points).
-    fn matrix<'py>(&self, py: Python<'py>, points: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    fn matrix<'py>(
+        &self,
+        py: Python<'py>,
+        points: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let p: Vec<SurfacePoint> = convert::surface_points(self.mesh(), points, "points")?;
-        let m = py.detach(|| geo(exact::distance_matrix(self.mesh(), &p))).py_err(py)?;
+        let m = py
+            .detach(|| geo(exact::distance_matrix(self.mesh(), &p)))
+            .py_err(py)?;
         convert::matrix_out(py, m)
     }
 
@@ -148,7 +177,12 @@ impl HeatGeodesic {
     /// HeatGeodesic(V, F, time_factor=1.0): builds and factors the Laplacian.
     #[new]
     #[pyo3(signature = (V, F, time_factor = 1.0))]
-    fn new(py: Python<'_>, V: &Bound<'_, PyAny>, F: &Bound<'_, PyAny>, time_factor: f64) -> PyResult<Self> {
+    fn new(
+        py: Python<'_>,
+        V: &Bound<'_, PyAny>,
+        F: &Bound<'_, PyAny>,
+        time_factor: f64,
+    ) -> PyResult<Self> {
         let mesh = convert::mesh(V, F, ["V", "F"])?;
         let options = HeatOptions {
             time_factor,
@@ -187,14 +221,22 @@ impl HeatGeodesic {
     }
 
     /// Heat distance from ``source`` to every vertex: array (n,).
-    fn distances<'py>(&self, py: Python<'py>, source: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    fn distances<'py>(
+        &self,
+        py: Python<'py>,
+        source: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let s = convert::surface_point(&self.mesh, source, "source")?.point;
         let d = py.detach(|| geo(self.solver.distances(&[s]))).py_err(py)?;
         Ok(convert::vector_out(py, d))
     }
 
     /// Heat distance from the nearest of ``sources`` to every vertex: array (n,).
-    fn distances_multisource<'py>(&self, py: Python<'py>, sources: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    fn distances_multisource<'py>(
+        &self,
+        py: Python<'py>,
+        sources: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let s = convert::surface_points(&self.mesh, sources, "sources")?;
         let d = py.detach(|| geo(self.solver.distances(&s))).py_err(py)?;
         Ok(convert::vector_out(py, d))
@@ -202,7 +244,12 @@ impl HeatGeodesic {
 
     /// Heat distance between two points: the field of ``a`` evaluated at ``b`` (as
     /// ``gnathos geodesic --method heat``).
-    fn distance(&self, py: Python<'_>, a: &Bound<'_, PyAny>, b: &Bound<'_, PyAny>) -> PyResult<f64> {
+    fn distance(
+        &self,
+        py: Python<'_>,
+        a: &Bound<'_, PyAny>,
+        b: &Bound<'_, PyAny>,
+    ) -> PyResult<f64> {
         let a = convert::surface_point(&self.mesh, a, "a")?.point;
         let b = convert::surface_point(&self.mesh, b, "b")?.point;
         py.detach(|| {
@@ -213,7 +260,11 @@ impl HeatGeodesic {
     }
 
     /// Symmetric matrix (k, k) of heat distances between every pair of ``points``.
-    fn matrix<'py>(&self, py: Python<'py>, points: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    fn matrix<'py>(
+        &self,
+        py: Python<'py>,
+        points: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let p = convert::surface_points(&self.mesh, points, "points")?;
         let m = py
             .detach(|| geo(heat::distance_matrix_with(&self.solver, &self.mesh, &p)))

@@ -4,7 +4,6 @@
 // (`V`, `F`, `target_V`, ...): PyO3 takes them from the Rust parameter names.
 #![allow(non_snake_case)]
 
-
 use std::path::PathBuf;
 
 use gnathos_io::landmarks::{write_landmarks as write_sets, LandmarkFormat, NamedLandmarkSet};
@@ -28,7 +27,11 @@ use crate::errors::{input, warn_notes, IntoPy};
 /// >>> V, F = gnathos.read_mesh("jaw.ply")                      # doctest: +SKIP
 #[pyfunction]
 #[pyo3(signature = (path, attributes = false))]
-pub fn read_mesh<'py>(py: Python<'py>, path: PathBuf, attributes: bool) -> PyResult<Bound<'py, PyAny>> {
+pub fn read_mesh<'py>(
+    py: Python<'py>,
+    path: PathBuf,
+    attributes: bool,
+) -> PyResult<Bound<'py, PyAny>> {
     let mesh = py.detach(|| load_mesh_plain(&path)).py_err(py)?;
     let v = convert::vertices_out(py, &mesh)?;
     let f = convert::faces_out(py, &mesh)?;
@@ -65,7 +68,10 @@ fn colors_in(obj: &Bound<'_, PyAny>, n: usize) -> PyResult<Vec<[u8; 3]>> {
         .unwrap_or(false);
     let rows = convert::rows3(obj, "colors")?;
     if rows.len() != n {
-        return Err(input(py, format!("colors: {} rows but V has {n}", rows.len())));
+        return Err(input(
+            py,
+            format!("colors: {} rows but V has {n}", rows.len()),
+        ));
     }
     let scale = if is_int { 1.0 } else { 255.0 };
     rows.iter()
@@ -122,10 +128,8 @@ pub fn write_mesh(
         ascii,
         ..gnathos_io::WriteOptions::default()
     };
-    py.detach(|| {
-        gnathos_io::write_mesh(&path, &mesh, &options).map_err(PipelineError::from)
-    })
-    .py_err(py)
+    py.detach(|| gnathos_io::write_mesh(&path, &mesh, &options).map_err(PipelineError::from))
+        .py_err(py)
 }
 
 fn scheme(py: Python<'_>, scheme: Option<&str>) -> PyResult<Option<Scheme>> {
@@ -156,7 +160,11 @@ fn read_set(
 /// >>> lm["7L"]                                                   # doctest: +SKIP
 #[pyfunction]
 #[pyo3(signature = (path, scheme = None))]
-pub fn read_landmarks<'py>(py: Python<'py>, path: PathBuf, scheme: Option<&str>) -> PyResult<Bound<'py, PyDict>> {
+pub fn read_landmarks<'py>(
+    py: Python<'py>,
+    path: PathBuf,
+    scheme: Option<&str>,
+) -> PyResult<Bound<'py, PyDict>> {
     let s = self::scheme(py, scheme)?;
     let set = read_set(py, &path, s.as_ref())?;
     convert::landmarks_out(py, &set)
@@ -167,7 +175,11 @@ pub fn read_landmarks<'py>(py: Python<'py>, path: PathBuf, scheme: Option<&str>)
 /// order (every id of the scheme, NaN rows for those the file lacks or marks missing).
 #[pyfunction]
 #[pyo3(signature = (path, scheme = None))]
-pub fn read_landmarks_array<'py>(py: Python<'py>, path: PathBuf, scheme: Option<&str>) -> PyResult<Bound<'py, PyAny>> {
+pub fn read_landmarks_array<'py>(
+    py: Python<'py>,
+    path: PathBuf,
+    scheme: Option<&str>,
+) -> PyResult<Bound<'py, PyAny>> {
     let s = self::scheme(py, scheme)?;
     let set = read_set(py, &path, s.as_ref())?;
     let ids: Vec<String> = match &s {
@@ -177,8 +189,9 @@ pub fn read_landmarks_array<'py>(py: Python<'py>, path: PathBuf, scheme: Option<
     let points: Vec<gnathos_mesh::nalgebra::Point3<f64>> = ids
         .iter()
         .map(|id| {
-            set.position(id)
-                .unwrap_or_else(|| gnathos_mesh::nalgebra::Point3::new(f64::NAN, f64::NAN, f64::NAN))
+            set.position(id).unwrap_or_else(|| {
+                gnathos_mesh::nalgebra::Point3::new(f64::NAN, f64::NAN, f64::NAN)
+            })
         })
         .collect();
     let x = convert::points_out(py, &points)?;
@@ -201,7 +214,10 @@ pub fn write_landmarks(
     name: Option<String>,
 ) -> PyResult<()> {
     if convert::as_path(landmarks)?.is_some() {
-        return Err(input(py, "landmarks: expected a dict {id: (x, y, z)} or an (ids, X) pair, not a path"));
+        return Err(input(
+            py,
+            "landmarks: expected a dict {id: (x, y, z)} or an (ids, X) pair, not a path",
+        ));
     }
     let (mut set, _) = convert::landmarks_in(landmarks, "landmarks")?;
     if let Some(f) = frame {

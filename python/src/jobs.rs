@@ -195,7 +195,10 @@ pub fn scale<'py>(
     };
     let target_mesh = optional_mesh(target_V, target_F, ["target_V", "target_F"])?;
     let method = ScaleMethod::from_name(method).ok_or_else(|| {
-        input(py, format!("method={method:?}: use uniform, growth, similarity, affine or tps"))
+        input(
+            py,
+            format!("method={method:?}: use uniform, growth, similarity, affine or tps"),
+        )
     })?;
     let third = match growth_third.trim() {
         "geometric-mean" | "geometric_mean" => ThirdDirection::GeometricMean,
@@ -351,8 +354,12 @@ pub fn study<'py>(
     let reporter = Reporter::new(progress);
     let (results, notes) = py
         .detach(|| {
-            let results =
-                gnathos_pipeline::study::compute(&manifest, method, geodesic_edma, reporter.as_dyn())?;
+            let results = gnathos_pipeline::study::compute(
+                &manifest,
+                method,
+                geodesic_edma,
+                reporter.as_dyn(),
+            )?;
             let notes = match &out {
                 Some(dir) => gnathos_pipeline::study::write_outputs(&results, dir)?.1,
                 None => Vec::new(),

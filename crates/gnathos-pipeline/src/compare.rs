@@ -74,7 +74,10 @@ pub fn compare(options: &CompareOptions) -> Result<CompareReport> {
     let (c, seconds) = compare_loaded(
         &a,
         &b,
-        [&options.a.display().to_string(), &options.b.display().to_string()],
+        [
+            &options.a.display().to_string(),
+            &options.b.display().to_string(),
+        ],
         options.tolerance,
         options.signed,
     )?;

@@ -78,8 +78,7 @@ pub fn measure_set(
         refuse_mm: max_offset,
         ..SnapOptions::default()
     };
-    let (measurements, report) =
-        measure_pairs(mesh, set, scheme, None, method, &snap, context)?;
+    let (measurements, report) = measure_pairs(mesh, set, scheme, None, method, &snap, context)?;
     let notes = report
         .warnings
         .iter()

@@ -96,7 +96,6 @@ impl ExactSolver<'static> {
 }
 
 impl<'m> ExactSolver<'m> {
-
     /// Number of pseudo-source vertices (saddles, boundary and non-manifold vertices).
     pub fn pseudo_source_count(&self) -> usize {
         self.geo.pseudo.iter().filter(|&&p| p).count()

@@ -415,7 +415,7 @@ pub fn pair_distances(
     points: &[SurfacePoint],
     pairs: &[(usize, usize)],
 ) -> Result<Vec<f64>, GeodesicError> {
-    let mesh = solver.mesh;
+    let mesh: &TriMesh = &solver.mesh;
     let n = points.len();
     let mut out = vec![0.0; pairs.len()];
     if pairs.iter().all(|&(a, b)| a == b) {

@@ -58,12 +58,20 @@ enum Command {
     Validate(cmd::validate::Args),
     /// Place a template's landmarks on a mesh by registration and closest-point transfer.
     TransferLandmarks(cmd::transfer::Args),
+    /// Place a scheme's landmarks automatically from several templates (FPFH, ICP, CPD, median).
+    Landmark(cmd::landmark::Args),
     /// Interactive 3D view in one HTML file: distance map, landmarks, geodesic paths, AR.
     View(cmd::view::Args),
     /// Print a shell completion script: bash, zsh, fish, elvish or powershell.
     Completions(cmd::shell::CompletionsArgs),
     /// Print the man page (roff) of gnathos or of one subcommand.
     Manpage(cmd::shell::ManpageArgs),
+    /// Landmark files on their own: convert (formats, RAS/LPS, units), check (scheme, mesh).
+    Landmarks(cmd::landmarks::Args),
+    /// Combine the part files of a sharded study or validation (`--shard K/N`) into its results.
+    Merge(cmd::merge::Args),
+    /// One HTML page from a study's and a validation's outputs (e.g. a merged cohort run).
+    Report(cmd::report::Args),
 }
 
 /// Runs one subcommand.
@@ -84,18 +92,26 @@ fn run(command: Command) -> anyhow::Result<()> {
         Command::Apply(a) => cmd::apply::run(a),
         Command::Validate(a) => cmd::validate::run(a),
         Command::TransferLandmarks(a) => cmd::transfer::run(a),
+        Command::Landmark(a) => cmd::landmark::run(a),
         Command::View(a) => cmd::view::run(a),
         Command::Completions(a) => cmd::shell::completions(a, Cli::command()),
         Command::Manpage(a) => cmd::shell::manpage(a, Cli::command()),
+        Command::Landmarks(a) => cmd::landmarks::run(a),
+        Command::Merge(a) => cmd::merge::run(a),
+        Command::Report(a) => cmd::report::run(a),
     }
 }
 
 fn main() {
     let matches = Cli::command().get_matches();
     let (name, json) = match matches.subcommand() {
+        // `--json` of the subcommand, or of its own subcommand (`landmarks check --json`).
         Some((name, sub)) => (
             name.to_string(),
-            matches!(sub.try_get_one::<bool>("json"), Ok(Some(true))),
+            matches!(sub.try_get_one::<bool>("json"), Ok(Some(true)))
+                || sub
+                    .subcommand()
+                    .is_some_and(|(_, s)| matches!(s.try_get_one::<bool>("json"), Ok(Some(true)))),
         ),
         None => ("gnathos".to_string(), false),
     };
@@ -115,7 +131,7 @@ fn main() {
         }
     }
     eprintln_quiet(&format!("error: {e:#}"));
-    if json {
+    if json && e.downcast_ref::<output::Reported>().is_none() {
         print_json_error(&e);
     }
     std::process::exit(1);

@@ -40,6 +40,9 @@ pub enum ErrorKind {
     Geometry,
     /// A picture, plot or report could not be drawn.
     Render,
+    /// A shard part file (`gnathos study|validate --shard`) is malformed, or a set of parts
+    /// given to `gnathos merge` is incomplete, duplicated or mixed.
+    Part,
 }
 
 impl ErrorKind {
@@ -57,6 +60,7 @@ impl ErrorKind {
             ErrorKind::Input => "input",
             ErrorKind::Geometry => "geometry",
             ErrorKind::Render => "render",
+            ErrorKind::Part => "part",
         }
     }
 }
@@ -249,11 +253,11 @@ impl From<gnathos_io::landmarks::LandmarkReadError> for PipelineError {
             L::UnknownFormat { path } | L::Empty { path, .. } => {
                 display_error(ErrorKind::LandmarkFormat, &e).with_file(path)
             }
-            L::Syntax { path, place, .. } | L::CountMismatch { path, place, .. } => {
-                display_error(ErrorKind::LandmarkFormat, &e)
-                    .with_file(path)
-                    .with_place(place.to_string())
-            }
+            L::Syntax { path, place, .. }
+            | L::CountMismatch { path, place, .. }
+            | L::CountTooLarge { path, place, .. } => display_error(ErrorKind::LandmarkFormat, &e)
+                .with_file(path)
+                .with_place(place.to_string()),
         }
     }
 }
@@ -464,6 +468,19 @@ impl From<gnathos_fit::TransferError> for PipelineError {
             T::Fit(f) => f.into(),
             _ => display_error(ErrorKind::Geometry, &e),
         }
+    }
+}
+
+impl From<gnathos_fit::LandmarkError> for PipelineError {
+    fn from(e: gnathos_fit::LandmarkError) -> Self {
+        use gnathos_fit::LandmarkError as L;
+        let kind = match e {
+            L::Options(_) | L::NoTemplates | L::NoLandmarks { .. } | L::MixedUnits { .. } => {
+                ErrorKind::Input
+            }
+            _ => ErrorKind::Geometry,
+        };
+        display_error(kind, &e)
     }
 }
 

@@ -22,6 +22,12 @@
 //! | `validate` | [`validate::validate`] (per pair: [`validate::validate_pair`]) |
 //! | `view` | [`view::view`] (the scene alone: [`view::scene`]) |
 //! | `transfer-landmarks` | [`transfer::transfer`] |
+//! | `landmarks convert` / `landmarks check` | [`landmarks::convert`] / [`landmarks::check`] |
+//! | `landmark` | [`landmark::landmark`] |
+//! | `study --shard K/N` | [`study::run_shard`] |
+//! | `validate --shard K/N` | [`validate::run_shard`] |
+//! | `merge` | [`shard::merge`] |
+//! | `report` | [`cohort::report`] |
 //!
 //! Every landmark file is read through [`inputs::load_landmarks`]. Errors are
 //! [`PipelineError`]s (stable [`PipelineError::kind`], [`PipelineError::file`],
@@ -30,6 +36,7 @@
 //! environment variables.
 
 pub mod apply;
+pub mod cohort;
 pub mod compare;
 pub mod consensus;
 pub mod convert;
@@ -39,6 +46,8 @@ pub mod figures;
 pub mod geodesic;
 pub mod inputs;
 pub mod inspect;
+pub mod landmark;
+pub mod landmarks;
 pub mod measure;
 pub mod outputs;
 pub mod points;
@@ -46,6 +55,7 @@ pub mod predict;
 pub mod progress;
 pub mod register;
 pub mod scale;
+pub mod shard;
 pub mod study;
 pub mod synth;
 pub mod transfer;

@@ -251,22 +251,22 @@ pub fn register(options: &RegisterOptions) -> Result<RegisterReport> {
     };
     let src = load_landmarks(
         &options.source_landmarks,
-        None,
+        Some(&mesh),
         None,
         &role("--source-landmarks"),
     )?;
     notes.extend(src.notes);
-    let tgt = load_landmarks(
-        &options.target_landmarks,
-        None,
-        None,
-        &role("--target-landmarks"),
-    )?;
-    notes.extend(tgt.notes);
     let target_mesh = match &options.target_mesh {
         Some(p) => Some(load_mesh(p, "--target-mesh")?),
         None => None,
     };
+    let tgt = load_landmarks(
+        &options.target_landmarks,
+        target_mesh.as_ref(),
+        None,
+        &role("--target-landmarks"),
+    )?;
+    notes.extend(tgt.notes);
     let outcome = register_loaded(&RegisterInputs {
         mesh: &mesh,
         source_landmarks: &src.set,

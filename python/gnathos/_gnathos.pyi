@@ -111,13 +111,17 @@ def write_mesh(
     >>> write_mesh("field.ply", V, F, scalars={"distance": d})
     """
 
-def read_landmarks(path: PathType, scheme: Optional[str] = None) -> Dict[str, npt.NDArray[np.float64]]:
+def read_landmarks(path: PathType, scheme: Optional[str] = None, *, specimen: Optional[str] = None, allow_missing: bool = False, ids_in_scheme_order: bool = False) -> Dict[str, npt.NDArray[np.float64]]:
     """``{id: array([x, y, z])}``; NaN for missing landmarks.
+
+    ``specimen`` picks a set of a multi-specimen file (name or 1-based index);
+    ``ids_in_scheme_order`` names a positional file's points (TPS, Morphologika) with the
+    scheme's ids; ``allow_missing`` accepts scheme ids the file lacks.
 
     >>> lm = read_landmarks("jaw.mrk.json", scheme="paper31")
     """
 
-def read_landmarks_array(path: PathType, scheme: Optional[str] = None) -> Tuple[List[str], npt.NDArray[np.float64]]:
+def read_landmarks_array(path: PathType, scheme: Optional[str] = None, *, specimen: Optional[str] = None, allow_missing: bool = False, ids_in_scheme_order: bool = False) -> Tuple[List[str], npt.NDArray[np.float64]]:
     """``(ids, X)`` with X (k, 3); in scheme order when a scheme is given."""
 
 def write_landmarks(
@@ -230,10 +234,14 @@ def validate(
     tolerance: float = 3.0,
     icp: bool = False,
     landmarks: str = "consensus",
+    registration: str = "paper",
     out: Optional[PathType] = None,
     progress: Optional[ProgressCallback] = None,
 ) -> Dict[str, Any]:
-    """What ``gnathos validate --json`` prints: rows, summary, best.
+    """What ``gnathos validate --json`` prints: schema, rows, summary, best, warnings.
+
+    ``registration``: ``paper`` (chin-axis protocol), ``fit`` (each method's own pose) or
+    ``icp``.
 
     >>> v = validate("class/study.toml", methods=["uniform", "tps"])
     """

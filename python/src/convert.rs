@@ -501,3 +501,21 @@ pub fn to_python<'py, T: serde::Serialize>(
         .map_err(|e| PyRuntimeError::new_err(format!("internal: result not serialisable: {e}")))?;
     pythonize::pythonize(py, &json).map_err(PyErr::from)
 }
+
+/// [`to_python`] for a command's result document: a dict with `"schema":
+/// "gnathos/<command>/1"` as `gnathos <command> --json` prints it (and results.json holds).
+pub fn to_python_doc<'py, T: serde::Serialize>(
+    py: Python<'py>,
+    value: &T,
+    command: &str,
+) -> PyResult<Bound<'py, PyAny>> {
+    let mut json = serde_json::to_value(value)
+        .map_err(|e| PyRuntimeError::new_err(format!("internal: result not serialisable: {e}")))?;
+    if let serde_json::Value::Object(map) = &mut json {
+        map.insert(
+            "schema".into(),
+            serde_json::Value::String(format!("gnathos/{command}/1")),
+        );
+    }
+    pythonize::pythonize(py, &json).map_err(PyErr::from)
+}

@@ -9,7 +9,8 @@ use std::path::PathBuf;
 use gnathos_io::landmarks::{write_landmarks as write_sets, LandmarkFormat, NamedLandmarkSet};
 use gnathos_mesh::{Frame, Units};
 use gnathos_morpho::scheme::Scheme;
-use gnathos_pipeline::inputs::{load_landmarks, load_mesh_plain, LoadOptions};
+use gnathos_morpho::scheme::CheckOptions;
+use gnathos_pipeline::inputs::{load_landmarks, load_mesh_plain, LoadOptions, SetChoice};
 use gnathos_pipeline::PipelineError;
 use numpy::{PyArray1, PyArrayDescrMethods, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods};
 use pyo3::prelude::*;
@@ -143,45 +144,86 @@ fn read_set(
     py: Python<'_>,
     path: &std::path::Path,
     scheme: Option<&Scheme>,
+    choice: &SetOptions,
 ) -> PyResult<gnathos_mesh::LandmarkSet> {
+    let options = LoadOptions {
+        set: match &choice.specimen {
+            Some(s) => SetChoice::Specimen(Some(s.clone())),
+            None => SetChoice::First,
+        },
+        check: CheckOptions {
+            allow_missing: choice.allow_missing,
+            ids_in_scheme_order: choice.ids_in_scheme_order,
+        },
+        ..LoadOptions::default()
+    };
     let loaded = py
-        .detach(|| load_landmarks(path, None, scheme, &LoadOptions::default()))
+        .detach(|| load_landmarks(path, None, scheme, &options))
         .py_err(py)?;
     warn_notes(py, &loaded.notes)?;
     Ok(loaded.set)
 }
 
+/// Which set of a file and how it is checked (`read_landmarks`' keyword arguments; the CLI's
+/// `--specimen`, `--allow-missing`, `--ids-in-scheme-order`).
+struct SetOptions {
+    specimen: Option<String>,
+    allow_missing: bool,
+    ids_in_scheme_order: bool,
+}
+
 /// Reads a landmark file (gnathos JSON, CSV, 3D Slicer .mrk.json/.fcsv, .pts, Morphologika,
 /// TPS): ``{id: array([x, y, z])}`` in file order, NaN for a landmark marked missing. With
 /// ``scheme`` ("paper31" or a scheme TOML path) the set is checked against it (every
-/// problem in one SchemeError). The first set of a multi-set file is read (with a warning).
+/// problem in one SchemeError; ``allow_missing=True`` accepts scheme ids the file lacks;
+/// ``ids_in_scheme_order=True`` names the points of a positional file — TPS, Morphologika,
+/// Morpho's ``S0000`` — with the scheme's ids in order). ``specimen`` (a name, or a 1-based
+/// index as a string) picks one set of a multi-specimen file; without it the first set is
+/// read (with a warning when the file holds more).
 ///
 /// >>> lm = gnathos.read_landmarks("jaw.mrk.json", scheme="paper31")  # doctest: +SKIP
 /// >>> lm["7L"]                                                   # doctest: +SKIP
 #[pyfunction]
-#[pyo3(signature = (path, scheme = None))]
+#[pyo3(signature = (path, scheme = None, *, specimen = None, allow_missing = false, ids_in_scheme_order = false))]
 pub fn read_landmarks<'py>(
     py: Python<'py>,
     path: PathBuf,
     scheme: Option<&str>,
+    specimen: Option<String>,
+    allow_missing: bool,
+    ids_in_scheme_order: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let s = self::scheme(py, scheme)?;
-    let set = read_set(py, &path, s.as_ref())?;
+    let choice = SetOptions {
+        specimen,
+        allow_missing,
+        ids_in_scheme_order,
+    };
+    let set = read_set(py, &path, s.as_ref(), &choice)?;
     convert::landmarks_out(py, &set)
 }
 
 /// The ordered array form of :func:`read_landmarks`: ``(ids, X)`` with X (k, 3) float64.
 /// Without a scheme the rows follow the file; with one they follow the scheme's landmark
-/// order (every id of the scheme, NaN rows for those the file lacks or marks missing).
+/// order (every id of the scheme, NaN rows for those the file marks missing, and for those it
+/// lacks when ``allow_missing=True``). Keyword arguments as :func:`read_landmarks`.
 #[pyfunction]
-#[pyo3(signature = (path, scheme = None))]
+#[pyo3(signature = (path, scheme = None, *, specimen = None, allow_missing = false, ids_in_scheme_order = false))]
 pub fn read_landmarks_array<'py>(
     py: Python<'py>,
     path: PathBuf,
     scheme: Option<&str>,
+    specimen: Option<String>,
+    allow_missing: bool,
+    ids_in_scheme_order: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
     let s = self::scheme(py, scheme)?;
-    let set = read_set(py, &path, s.as_ref())?;
+    let choice = SetOptions {
+        specimen,
+        allow_missing,
+        ids_in_scheme_order,
+    };
+    let set = read_set(py, &path, s.as_ref(), &choice)?;
     let ids: Vec<String> = match &s {
         Some(s) => s.ids(),
         None => set.landmarks.iter().map(|l| l.id.clone()).collect(),

@@ -14,7 +14,7 @@ use gnathos_morpho::scheme::Scheme;
 use gnathos_pipeline::measure::DistanceMethod;
 use gnathos_pipeline::register::{RegisterInputs, RegisterMethod};
 use gnathos_pipeline::scale::{ScaleInputs, ScaleMethod, ThirdDirection};
-use gnathos_pipeline::validate::{LandmarkSource, ValidateOptions};
+use gnathos_pipeline::validate::{LandmarkSource, Registration, ValidateOptions};
 use gnathos_pipeline::PipelineError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -127,7 +127,7 @@ pub fn compare<'py>(
         .py_err(py)?;
     let a_values = std::mem::take(&mut c.a_to_b.values);
     let b_values = std::mem::take(&mut c.b_to_a.values);
-    let out = convert::to_python(py, &c)?;
+    let out = convert::to_python_doc(py, &c, "compare")?;
     let d = out.cast::<PyDict>()?;
     d.get_item("a_to_b")?
         .ok_or_else(|| input(py, "internal: no a_to_b"))?
@@ -227,7 +227,7 @@ pub fn scale<'py>(
         })
         .py_err(py)?;
     warn_notes(py, &outcome.notes)?;
-    let out = convert::to_python(py, &outcome)?;
+    let out = convert::to_python_doc(py, &outcome, "scale")?;
     with_mesh(py, &out, &outcome.scaled.mesh, &outcome.scaled.landmarks)?;
     Ok(out)
 }
@@ -286,7 +286,7 @@ pub fn register<'py>(
         })
         .py_err(py)?;
     warn_notes(py, &outcome.notes)?;
-    let out = convert::to_python(py, &outcome)?;
+    let out = convert::to_python_doc(py, &outcome, "register")?;
     with_mesh(py, &out, &outcome.moved, &outcome.moved_landmarks)?;
     Ok(out)
 }
@@ -327,7 +327,7 @@ pub fn transfer_landmarks<'py>(
             )
         })
         .py_err(py)?;
-    let out = convert::to_python(py, &outcome)?;
+    let out = convert::to_python_doc(py, &outcome, "transfer-landmarks")?;
     out.cast::<PyDict>()?
         .set_item("positions", convert::landmarks_out(py, &outcome.set)?)?;
     Ok(out)
@@ -368,17 +368,21 @@ pub fn study<'py>(
         })
         .py_err(py)?;
     warn_notes(py, &notes)?;
-    convert::to_python(py, &results)
+    convert::to_python_doc(py, &results, "study")
 }
 
 /// Validates scaling over every ordered pair of a study's specimens (``gnathos validate``):
-/// scale by each of ``methods`` (default all five), register (chin-axis, ``icp`` refines),
-/// compare with the target. Returns what ``gnathos validate --json`` prints: ``rows`` (one
-/// per pair × method: max, mean, sd, rms, within_tolerance, fre, tre, hausdorff, scale, ...),
-/// ``summary`` (per method), ``best``. With ``out`` the four tables are written there.
-/// ``landmarks``: consensus or truth.
+/// scale by each of ``methods`` (default: unscaled, uniform, growth, similarity, affine, tps;
+/// ``growth-two-factor`` on request), register (``registration``: ``paper`` = the chin-axis
+/// protocol, ``fit`` = each method's own pose, ``icp`` = the protocol then ICP; ``icp=True``
+/// is the same as ``registration="icp"``), compare with the target. Returns what
+/// ``gnathos validate --json`` prints (with its ``schema``): ``rows`` (one per pair × method:
+/// max, mean, sd, rms, within_tolerance, fre, tre, loo_tre, hausdorff, scale, ...),
+/// ``summary`` (per method), ``best``, ``warnings``. With ``out`` the four tables are written
+/// there. ``landmarks``: consensus or truth.
 #[pyfunction]
-#[pyo3(signature = (manifest, *, methods = None, tolerance = 3.0, icp = false, landmarks = "consensus", out = None, progress = None))]
+#[pyo3(signature = (manifest, *, methods = None, tolerance = 3.0, icp = false, landmarks = "consensus", registration = "paper", out = None, progress = None))]
+#[allow(clippy::too_many_arguments)]
 pub fn validate<'py>(
     py: Python<'py>,
     manifest: PathBuf,
@@ -386,6 +390,7 @@ pub fn validate<'py>(
     tolerance: f64,
     icp: bool,
     landmarks: &str,
+    registration: &str,
     out: Option<PathBuf>,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
@@ -394,7 +399,7 @@ pub fn validate<'py>(
         let mut list = Vec::new();
         for n in &names {
             let m = ScaleMethod::from_name(n).ok_or_else(|| {
-                input(py, format!("methods: unknown method {n:?}; choose from uniform, growth, similarity, affine, tps"))
+                input(py, format!("methods: unknown method {n:?}; choose from unscaled, uniform, growth, growth-two-factor, similarity, affine, tps"))
             })?;
             if !list.contains(&m) {
                 list.push(m);
@@ -404,6 +409,12 @@ pub fn validate<'py>(
     }
     options.tolerance = tolerance;
     options.icp = icp;
+    options.registration = Registration::from_name(registration).ok_or_else(|| {
+        input(
+            py,
+            format!("registration={registration:?}: use paper, fit or icp"),
+        )
+    })?;
     options.landmarks = match landmarks.trim() {
         "consensus" => LandmarkSource::Consensus,
         "truth" => LandmarkSource::Truth,
@@ -421,7 +432,7 @@ pub fn validate<'py>(
             None => gnathos_pipeline::validate::validate_report(&options, reporter.as_dyn()),
         })
         .py_err(py)?;
-    convert::to_python(py, &report)
+    convert::to_python_doc(py, &report, "validate")
 }
 
 /// The ids of a landmark scheme in order ("paper31" or a scheme TOML path).
@@ -473,5 +484,5 @@ pub fn synth<'py>(
     let report = py
         .detach(|| gnathos_pipeline::synth::write_class(&options, reporter.as_dyn()))
         .py_err(py)?;
-    convert::to_python(py, &report)
+    convert::to_python_doc(py, &report, "synth")
 }

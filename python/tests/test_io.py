@@ -137,3 +137,33 @@ def test_landmarks_dict_and_scheme_order(tmp_path):
     gnathos.write_landmarks(path, lm)
     with pytest.raises(gnathos.SchemeError, match="7L"):
         gnathos.read_landmarks(path, scheme="paper31")
+
+
+def test_positional_multi_specimen_tps(tmp_path):
+    """A geomorph-style TPS file (two specimens, points without ids): ``specimen`` picks one
+    by its ID= name or 1-based index, ``ids_in_scheme_order`` names the points with the
+    scheme's ids; the values are the file's own numbers (written here by hand)."""
+    ids = gnathos.scheme_ids("paper31")
+    rows = {
+        "jawA": [(i + 0.5, 2.0 * i, -1.0 * i) for i in range(len(ids))],
+        "jawB": [(10.0 + i, 0.25 * i, 3.0) for i in range(len(ids))],
+    }
+    text = ""
+    for name, pts in rows.items():
+        text += f"LM3={len(pts)}\n" + "".join(f"{x} {y} {z}\n" for x, y, z in pts) + f"ID={name}\n"
+    path = tmp_path / "two.tps"
+    path.write_text(text)
+    for choice in ["jawB", "2"]:
+        got = gnathos.read_landmarks(path, scheme="paper31", specimen=choice, ids_in_scheme_order=True)
+        assert list(got) == ids
+        for k, p in zip(ids, rows["jawB"]):
+            np.testing.assert_array_equal(got[k], p)
+    got_ids, X = gnathos.read_landmarks_array(path, scheme="paper31", specimen="jawA", ids_in_scheme_order=True)
+    assert got_ids == ids
+    np.testing.assert_array_equal(X, np.array(rows["jawA"]))
+    # Without the mapping a positional file cannot be checked against the scheme: an error
+    # that says how, never a silent set of unknown ids.
+    with pytest.raises(gnathos.GnathosError, match="ids-in-scheme-order|ids_in_scheme_order|scheme order"):
+        gnathos.read_landmarks(path, scheme="paper31", specimen="jawA")
+    with pytest.raises(gnathos.GnathosError, match="jawC"):
+        gnathos.read_landmarks(path, scheme="paper31", specimen="jawC", ids_in_scheme_order=True)

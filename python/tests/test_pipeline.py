@@ -24,10 +24,11 @@ def run_cli(*args):
     return json.loads(out.stdout)
 
 
-def without_schema(d):
-    """The CLI's JSON and results.json carry a "schema" key ("gnathos/<command>/1"); the
-    Python results are the documents without it."""
-    return {k: v for k, v in d.items() if k != "schema"}
+def same_document(d, command):
+    """The CLI's JSON and results.json carry "schema": "gnathos/<command>/1"; so do the
+    Python results (checked here, so the test fails if either side loses it)."""
+    assert d["schema"] == f"gnathos/{command}/1", d.get("schema")
+    return d
 
 
 def nan_to_none(x):
@@ -123,7 +124,7 @@ def test_study_is_results_json(cls, tmp_path):
     assert calls and all(isinstance(c[0], str) for c in calls)
     with open(tmp_path / "s" / "results.json") as f:
         written = json.load(f)
-    assert nan_to_none(r) == without_schema(written)
+    assert nan_to_none(same_document(r, "study")) == same_document(written, "study")
     assert (tmp_path / "s" / "global_ratios.svg").exists()
     # The study chooses its reference pair from observer precision: two landmark names
     # (without side suffix), as a JSON list.
@@ -132,7 +133,7 @@ def test_study_is_results_json(cls, tmp_path):
     if CLI:
         subprocess.run([CLI, "study", report["manifest"], "--out", tmp_path / "c"], check=True, capture_output=True)
         with open(tmp_path / "c" / "results.json") as f:
-            assert nan_to_none(r) == without_schema(json.load(f))
+            assert nan_to_none(r) == same_document(json.load(f), "study")
 
 
 def test_validate_is_validate_json(cls, tmp_path):
@@ -146,7 +147,7 @@ def test_validate_is_validate_json(cls, tmp_path):
     if CLI:
         cli = run_cli("validate", report["manifest"], "--out", tmp_path / "v", "--methods", "uniform,similarity",
                       "--landmarks", "truth", "--json")
-        assert nan_to_none(v) == without_schema(cli)
+        assert nan_to_none(same_document(v, "validate")) == same_document(cli, "validate")
 
 
 def surface_landmarks(V, F, path):

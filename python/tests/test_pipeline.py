@@ -148,6 +148,22 @@ def test_validate_is_validate_json(cls, tmp_path):
         cli = run_cli("validate", report["manifest"], "--out", tmp_path / "v", "--methods", "uniform,similarity",
                       "--landmarks", "truth", "--json")
         assert nan_to_none(same_document(v, "validate")) == same_document(cli, "validate")
+    assert v["registration"] == "paper"
+    with pytest.raises(gnathos.GnathosError, match="registration"):
+        gnathos.validate(report["manifest"], methods=["uniform"], registration="rigid")
+
+
+def test_validate_fit_registration_is_cli(cls, tmp_path):
+    """``registration="fit"`` keeps each method's own pose (the CLI's --registration fit):
+    the same document as the command's."""
+    out, report = cls
+    v = gnathos.validate(report["manifest"], methods=["unscaled", "similarity"], landmarks="truth", registration="fit")
+    assert v["registration"] == "fit"
+    assert [s["method"] for s in v["summary"]] == ["unscaled", "similarity"]
+    if CLI:
+        cli = run_cli("validate", report["manifest"], "--out", tmp_path / "v", "--methods", "unscaled,similarity",
+                      "--landmarks", "truth", "--registration", "fit", "--json")
+        assert nan_to_none(same_document(v, "validate")) == same_document(cli, "validate")
 
 
 def surface_landmarks(V, F, path):

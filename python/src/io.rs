@@ -8,8 +8,8 @@ use std::path::PathBuf;
 
 use gnathos_io::landmarks::{write_landmarks as write_sets, LandmarkFormat, NamedLandmarkSet};
 use gnathos_mesh::{Frame, Units};
-use gnathos_morpho::scheme::Scheme;
 use gnathos_morpho::scheme::CheckOptions;
+use gnathos_morpho::scheme::Scheme;
 use gnathos_pipeline::inputs::{load_landmarks, load_mesh_plain, LoadOptions, SetChoice};
 use gnathos_pipeline::PipelineError;
 use numpy::{PyArray1, PyArrayDescrMethods, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods};

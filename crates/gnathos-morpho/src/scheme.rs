@@ -247,7 +247,7 @@ impl SetProblem {
                 scheme_ids,
             } => (
                 None,
-                format!("the file stores no landmark ids, only their order ({landmarks} landmarks, numbered in file order): to map them onto the scheme's {scheme_ids} ids in order pass --ids-in-scheme-order, or use a format with ids (.mrk.json, .fcsv, .json, .csv)"),
+                format!("the file stores no landmark ids, only their order ({landmarks} landmarks, numbered in file order): to map them onto the scheme's {scheme_ids} ids in order pass --ids-in-scheme-order (in a study manifest: `ids_in_scheme_order = true`, study-wide or per observation), or use a format with ids (.mrk.json, .fcsv, .json, .csv)"),
             ),
             SetProblem::OrderCount {
                 landmarks,
@@ -556,7 +556,8 @@ impl Scheme {
     /// uses. Duplicated ids, unknown ids and (unless [`CheckOptions::allow_missing`]) absent
     /// ids are errors, all listed at once, each with its line or JSON path. A positional set
     /// (the file stores no ids) is an error unless its ids already equal the scheme's in
-    /// order, or [`CheckOptions::ids_in_scheme_order`] maps it.
+    /// order, or [`CheckOptions::ids_in_scheme_order`] maps it (a set with ids is never
+    /// renamed).
     pub fn check_set(
         &self,
         set: &LandmarkSet,
@@ -571,7 +572,9 @@ impl Scheme {
         };
         let already = set.landmarks.iter().map(|l| &l.id).eq(ids.iter());
         let mut mapped_in_order = false;
-        let set = if options.ids_in_scheme_order && !already {
+        // Only a positional set is renamed: a file that stores ids keeps them (renaming named
+        // landmarks by their order would measure the wrong points).
+        let set = if options.ids_in_scheme_order && set.positional && !already {
             mapped_in_order = true;
             set.with_ids_in_order(&ids).map_err(|e| {
                 fail(vec![SetProblem::OrderCount {

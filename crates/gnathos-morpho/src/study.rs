@@ -41,6 +41,11 @@ pub struct Manifest {
     /// Optional override of the reference pair.
     #[serde(default)]
     pub reference_pair: Option<[String; 2]>,
+    /// Name the landmarks of positional files (TPS, Morphologika, geomorph arrays, Morpho's
+    /// `S0000` names) with the scheme's ids in file order, for every observation (the
+    /// study-wide `--ids-in-scheme-order`; an observation's own key overrides it).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub ids_in_scheme_order: bool,
     /// Specimens.
     pub specimens: Vec<SpecimenEntry>,
 }
@@ -74,6 +79,14 @@ pub struct ObservationEntry {
     pub session: u32,
     /// Landmark file.
     pub landmarks: PathBuf,
+    /// Which set of a multi-specimen landmark file (its name, else a 1-based index; the
+    /// `--specimen` of other commands). Without it a multi-set file must hold a set named
+    /// after the specimen id.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub specimen: Option<String>,
+    /// This observation's `ids_in_scheme_order` (overrides the manifest's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ids_in_scheme_order: Option<bool>,
 }
 
 /// A checked manifest with resolved paths.

@@ -12,7 +12,8 @@ use gnathos_mesh::TriMesh;
 use serde::Serialize;
 
 use crate::error::{Context, PipelineError, Result};
-use crate::points::{resolve, ResolvedPoint};
+use crate::inputs::FileChoice;
+use crate::points::{resolve_with, ResolvedPoint};
 
 /// Which distance to compute.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -54,6 +55,8 @@ pub struct GeodesicOptions {
     pub field: Option<PathBuf>,
     /// Refuse points farther than this from the surface (mm).
     pub max_offset: f64,
+    /// `--specimen` and `--ids-in-scheme-order` for `FILE#ID` points.
+    pub landmarks: FileChoice,
 }
 
 /// What `gnathos geodesic --json` prints.
@@ -93,9 +96,12 @@ pub fn geodesic(options: &GeodesicOptions) -> Result<GeodesicReport> {
         ));
     }
     let mesh = gnathos_io::read_mesh(&options.mesh)?.mesh;
-    let from = resolve(&mesh, &options.from, options.max_offset).context("--from")?;
+    let from = resolve_with(&mesh, &options.from, options.max_offset, &options.landmarks)
+        .context("--from")?;
     let to = match &options.to {
-        Some(t) => Some(resolve(&mesh, t, options.max_offset).context("--to")?),
+        Some(t) => Some(
+            resolve_with(&mesh, t, options.max_offset, &options.landmarks).context("--to")?,
+        ),
         None => None,
     };
     let mut notes = Vec::new();

@@ -51,6 +51,35 @@ pub enum SetChoice {
     Index(usize),
 }
 
+/// What [`load_landmarks`] does with a positional set (a file that stores no ids: TPS,
+/// Morphologika, geomorph arrays, Morpho's `S0000` names) when no scheme check is asked for.
+/// With a scheme check, [`Scheme::check_set`] decides ([`CheckOptions::ids_in_scheme_order`]).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub enum Positional {
+    /// Keep the numbered ids (`landmarks convert`, `view`: nothing is matched by id).
+    #[default]
+    Keep,
+    /// Refuse the file, saying how to name its landmarks (`--ids-in-scheme-order`): its
+    /// numbers are not landmark ids and matching by them would measure the wrong points.
+    Refuse,
+    /// Name the landmarks, in file order, with this scheme's ids (`--ids-in-scheme-order`).
+    NameFrom(Scheme),
+}
+
+/// `--specimen NAME|INDEX` and `--ids-in-scheme-order` as every command that reads a
+/// landmark file takes them ([`load_chosen`]).
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct FileChoice {
+    /// Which specimen of a multi-specimen file (its name, else a 1-based index); `None`:
+    /// the file's only one (several without a choice is an error listing them).
+    pub specimen: Option<String>,
+    /// Name the landmarks of a positional file with the scheme's ids in file order.
+    pub ids_in_scheme_order: bool,
+    /// The scheme whose ids [`FileChoice::ids_in_scheme_order`] assigns: `paper31` (None)
+    /// or a scheme TOML file.
+    pub scheme: Option<String>,
+}
+
 /// How [`load_landmarks`] reads a file.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct LoadOptions {
@@ -65,6 +94,8 @@ pub struct LoadOptions {
     /// How the set is checked against the scheme, when one is given
     /// (`--allow-missing`, `--ids-in-scheme-order`).
     pub check: CheckOptions,
+    /// Positional sets when `scheme` is `None` (with a scheme, [`LoadOptions::check`] decides).
+    pub positional: Positional,
 }
 
 /// A landmark set read by [`load_landmarks`].
@@ -258,6 +289,11 @@ pub fn load_landmarks(
                 scheme.name
             ));
         }
+        if options.check.ids_in_scheme_order && !checked.mapped_in_order && !loaded.set.positional {
+            loaded.notes.push(format!(
+                "note: {shown_path}: the file stores landmark ids; --ids-in-scheme-order left them as they are"
+            ));
+        }
         if !checked.absent.is_empty() {
             loaded.notes.push(format!(
                 "warning: {shown_path}: absent from the file (allowed by --allow-missing): {}",
@@ -269,6 +305,50 @@ pub fn load_landmarks(
         loaded.marked_missing = checked.marked_missing;
         loaded.mapped_in_order = checked.mapped_in_order;
     } else {
+        if loaded.set.positional {
+            match &options.positional {
+                Positional::Keep => {}
+                Positional::Refuse => {
+                    let mut e = PipelineError::new(
+                        crate::ErrorKind::Scheme,
+                        format!(
+                            "{shown_path}: the file stores no landmark ids, only their order ({} landmarks, numbered in file order): pass --ids-in-scheme-order to name them with the scheme's ids in order (paper31 unless --scheme), or use a format with ids (.mrk.json, .fcsv, .json, .csv)",
+                            loaded.set.len()
+                        ),
+                    )
+                    .with_file(path);
+                    if let Some(name) = &loaded.name {
+                        e = e.context(format!("specimen {name}"));
+                    }
+                    return Err(with_role(e));
+                }
+                Positional::NameFrom(order) => {
+                    let ids = order.ids();
+                    loaded.set = loaded.set.with_ids_in_order(&ids).map_err(|m| {
+                        with_role(
+                            PipelineError::new(
+                                crate::ErrorKind::Scheme,
+                                format!(
+                                    "{shown_path}: --ids-in-scheme-order: {} landmarks in file order but the scheme {} has {} ids: they cannot be mapped in order",
+                                    m.landmarks, order.name, m.ids
+                                ),
+                            )
+                            .with_file(path),
+                        )
+                    })?;
+                    loaded.mapped_in_order = true;
+                    loaded.notes.push(format!(
+                        "note: {shown_path}: the file stores no ids; its {} landmarks were named in scheme order ({})",
+                        loaded.set.len(),
+                        order.name
+                    ));
+                }
+            }
+        } else if matches!(options.positional, Positional::NameFrom(_)) {
+            loaded.notes.push(format!(
+                "note: {shown_path}: the file stores landmark ids; --ids-in-scheme-order left them as they are"
+            ));
+        }
         loaded.marked_missing = loaded
             .set
             .landmarks
@@ -278,6 +358,40 @@ pub fn load_landmarks(
             .collect();
     }
     Ok(loaded)
+}
+
+/// Reads the landmark file of a command that matches landmarks by id but checks no scheme
+/// (`register`, `scale`, `transfer-landmarks`, `geodesic FILE#ID`, truth files): the set
+/// `choice.specimen` names (the only one when `None`), positional files refused unless
+/// `choice.ids_in_scheme_order` names them with the scheme's ids; otherwise
+/// [`load_landmarks`] with `mesh` (frame and units converted, duplicates refused).
+pub fn load_chosen(
+    path: &Path,
+    mesh: Option<&TriMesh>,
+    role: Option<&str>,
+    choice: &FileChoice,
+    convert_to: Option<(Frame, Units)>,
+) -> Result<Loaded> {
+    let positional = if choice.ids_in_scheme_order {
+        Positional::NameFrom(Scheme::resolve(
+            choice.scheme.as_deref().unwrap_or("paper31"),
+            Path::new("."),
+        )?)
+    } else {
+        Positional::Refuse
+    };
+    load_landmarks(
+        path,
+        mesh,
+        None,
+        &LoadOptions {
+            role: role.map(str::to_string),
+            set: SetChoice::Specimen(choice.specimen.clone()),
+            convert_to,
+            check: CheckOptions::default(),
+            positional,
+        },
+    )
 }
 
 /// Landmarks snapped onto a mesh, with their surface points.

@@ -7,7 +7,7 @@ use gnathos_mesh::{SurfacePoint, TriMesh};
 use serde::Serialize;
 
 use crate::error::{OrInput, PipelineError, Result};
-use crate::inputs::{load_landmarks, LoadOptions, SetChoice};
+use crate::inputs::{load_chosen, FileChoice};
 
 /// A point resolved onto the surface, with what the user typed and how far it moved.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -24,9 +24,22 @@ pub struct ResolvedPoint {
 
 /// Resolves `spec` onto `mesh`. Points farther than `max_offset` from the surface are refused.
 ///
-/// `FILE#ID` reads the file through [`crate::inputs::load_landmarks`] (the first set holding
-/// `ID`, frame and units checked against the mesh).
+/// `FILE#ID` reads the file through [`crate::inputs::load_chosen`] with no specimen choice
+/// and no naming (see [`resolve_with`]).
 pub fn resolve(mesh: &TriMesh, spec: &str, max_offset: f64) -> Result<ResolvedPoint> {
+    resolve_with(mesh, spec, max_offset, &FileChoice::default())
+}
+
+/// [`resolve`] with `--specimen` and `--ids-in-scheme-order` for `FILE#ID`: the file is read
+/// through [`crate::inputs::load_chosen`] (the set `choice` names — the only one when none is
+/// named —, frame and units converted to the mesh's, positional files refused unless named
+/// in scheme order).
+pub fn resolve_with(
+    mesh: &TriMesh,
+    spec: &str,
+    max_offset: f64,
+    choice: &FileChoice,
+) -> Result<ResolvedPoint> {
     let spec_t = spec.trim();
     let (query, what) = if let Some(idx) = spec_t.strip_prefix("v:") {
         let v: u32 = idx.trim().parse().map_err(|e| {
@@ -51,16 +64,16 @@ pub fn resolve(mesh: &TriMesh, spec: &str, max_offset: f64) -> Result<ResolvedPo
             offset: 0.0,
         });
     } else if let Some((file, id)) = spec_t.rsplit_once('#') {
-        let loaded = load_landmarks(
-            Path::new(file),
-            Some(mesh),
-            None,
-            &LoadOptions {
-                set: SetChoice::WithLandmark(id.to_string()),
-                ..LoadOptions::default()
-            },
-        )?;
-        let p = loaded.set.get(id).and_then(|l| l.position).ok_or_else(|| {
+        let loaded = load_chosen(Path::new(file), Some(mesh), None, choice, None)?;
+        let Some(landmark) = loaded.set.get(id) else {
+            let ids: Vec<&str> = loaded.set.landmarks.iter().map(|l| l.id.as_str()).collect();
+            return Err(PipelineError::input(format!(
+                "{file}: no landmark with id '{id}' (ids in the file: {})",
+                ids.join(", ")
+            ))
+            .with_file(file));
+        };
+        let p = landmark.position.ok_or_else(|| {
             PipelineError::input(format!("{file}: landmark '{id}' is marked missing"))
                 .with_file(file)
         })?;

@@ -11,7 +11,7 @@ use gnathos_mesh::{LandmarkSet, TriMesh};
 use serde::Serialize;
 
 use crate::error::{Context, PipelineError, Result};
-use crate::inputs::{load_landmarks, load_mesh, snap, write_landmark_set, LoadOptions};
+use crate::inputs::{load_chosen, load_mesh, snap, write_landmark_set, FileChoice};
 
 /// A registration method.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -115,6 +115,10 @@ pub struct RegisterOptions {
     pub icp_trim: f64,
     /// ICP: iteration cap.
     pub icp_iterations: usize,
+    /// Which set of the source landmark file, and how a file without ids is named.
+    pub source_choice: FileChoice,
+    /// The same for the target landmark file.
+    pub target_choice: FileChoice,
 }
 
 /// What `gnathos register --json` prints.
@@ -140,15 +144,12 @@ pub struct RegisterReport {
 pub fn register(options: &RegisterOptions) -> Result<RegisterReport> {
     let mut notes = Vec::new();
     let mesh = load_mesh(&options.source_mesh, "the source mesh")?;
-    let role = |r: &str| LoadOptions {
-        role: Some(r.into()),
-        ..LoadOptions::default()
-    };
-    let src = load_landmarks(
+    let src = load_chosen(
         &options.source_landmarks,
         Some(&mesh),
+        Some("--source-landmarks"),
+        &options.source_choice,
         None,
-        &role("--source-landmarks"),
     )?;
     notes.extend(src.notes);
     let snapped = snap(&mesh, &src.set, "--source-landmarks")?;
@@ -158,11 +159,12 @@ pub fn register(options: &RegisterOptions) -> Result<RegisterReport> {
         Some(p) => Some(load_mesh(p, "--target-mesh")?),
         None => None,
     };
-    let tgt = load_landmarks(
+    let tgt = load_chosen(
         &options.target_landmarks,
         target_mesh.as_ref(),
+        Some("--target-landmarks"),
+        &options.target_choice,
         None,
-        &role("--target-landmarks"),
     )?;
     notes.extend(tgt.notes);
     let mut target = tgt.set;

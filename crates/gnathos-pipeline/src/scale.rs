@@ -10,7 +10,9 @@ use gnathos_mesh::{LandmarkSet, TriMesh};
 use serde::Serialize;
 
 use crate::error::{Context, OrInput, PipelineError, Result};
-use crate::inputs::{load_landmarks, load_mesh, snap, write_landmark_set, LoadOptions, Snapped};
+use crate::inputs::{
+    load_chosen, load_mesh, snap, write_landmark_set, FileChoice, Snapped,
+};
 
 /// A scaling method.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
@@ -273,6 +275,10 @@ pub struct ScaleOptions {
     pub growth_third: ThirdDirection,
     /// TPS regularisation (0 = interpolating).
     pub tps_lambda: f64,
+    /// Which set of the source landmark file, and how a file without ids is named.
+    pub source_choice: FileChoice,
+    /// The same for the target landmark file.
+    pub target_choice: FileChoice,
 }
 
 /// What `gnathos scale --json` prints.
@@ -315,14 +321,12 @@ pub struct ScaleReport {
 pub fn scale(options: &ScaleOptions) -> Result<ScaleReport> {
     let mut notes = Vec::new();
     let mesh = load_mesh(&options.source_mesh, "the source mesh")?;
-    let src = load_landmarks(
+    let src = load_chosen(
         &options.source_landmarks,
         Some(&mesh),
+        Some("--source-landmarks"),
+        &options.source_choice,
         None,
-        &LoadOptions {
-            role: Some("--source-landmarks".into()),
-            ..LoadOptions::default()
-        },
     )?;
     notes.extend(src.notes);
     let source = snap(&mesh, &src.set, "--source-landmarks")?;
@@ -333,14 +337,12 @@ pub fn scale(options: &ScaleOptions) -> Result<ScaleReport> {
     };
     let mut target = match &options.target_landmarks {
         Some(p) => {
-            let t = load_landmarks(
+            let t = load_chosen(
                 p,
                 target_mesh.as_ref(),
+                Some("--target-landmarks"),
+                &options.target_choice,
                 None,
-                &LoadOptions {
-                    role: Some("--target-landmarks".into()),
-                    ..LoadOptions::default()
-                },
             )?;
             notes.extend(t.notes);
             Some(t.set)

@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 
 use gnathos_mesh::TriMesh;
 use gnathos_morpho::measure::DistanceMethod;
+use gnathos_morpho::scheme::CheckOptions;
 use gnathos_morpho::observers::{Observation, ReferenceChoice, SpecimenObservations};
 pub use gnathos_morpho::ratios::RatioSummary;
 use gnathos_morpho::study::{
@@ -19,8 +20,9 @@ use crate::inputs::{load_landmarks, LoadOptions, SetChoice};
 use crate::progress::Progress;
 use crate::shard::{PartKind, Shard, ShardReport};
 
-/// Reads every marking of a checked manifest through [`load_landmarks`]: the set named after
-/// the specimen in multi-set files, converted to the manifest's frame and units, checked
+/// Reads every marking of a checked manifest through [`load_landmarks`]: the set the
+/// observation's `specimen` key names, else the set named after the specimen in multi-set
+/// files; positional files named in scheme order where `ids_in_scheme_order` says so; converted to the manifest's frame and units, checked
 /// against the scheme. Every problem is listed in one error.
 pub fn load(checked: CheckedManifest) -> Result<LoadedStudy> {
     let n = checked.manifest.specimens.len();
@@ -37,8 +39,17 @@ pub fn load_some(checked: CheckedManifest, wanted: &dyn Fn(usize) -> bool) -> Re
         for o in s.observations.iter().filter(|_| wanted(index)) {
             let options = LoadOptions {
                 role: None,
-                set: SetChoice::Named(s.id.clone()),
+                set: match &o.specimen {
+                    Some(choice) => SetChoice::Specimen(Some(choice.clone())),
+                    None => SetChoice::Named(s.id.clone()),
+                },
                 convert_to: Some((checked.frame, checked.units)),
+                check: CheckOptions {
+                    allow_missing: false,
+                    ids_in_scheme_order: o
+                        .ids_in_scheme_order
+                        .unwrap_or(checked.manifest.ids_in_scheme_order),
+                },
                 ..LoadOptions::default()
             };
             match load_landmarks(&o.landmarks, None, Some(&checked.scheme), &options) {
@@ -47,7 +58,10 @@ pub fn load_some(checked: CheckedManifest, wanted: &dyn Fn(usize) -> bool) -> Re
                     session: o.session,
                     set: loaded.set,
                 }),
-                Err(e) => problems.push(e.to_string()),
+                Err(e) => problems.push(format!(
+                    "specimen {} (observer {}, session {}): {e}",
+                    s.id, o.observer, o.session
+                )),
             }
         }
         specimens.push(SpecimenObservations {

@@ -13,7 +13,7 @@ use gnathos_morpho::sides::{check_sides, SideCheck, SideCheckOptions};
 use serde::Serialize;
 
 use crate::error::{Context, OrInput, PipelineError, Result};
-use crate::inputs::{load_landmarks, load_mesh, LoadOptions};
+use crate::inputs::{load_chosen, load_mesh, FileChoice};
 use crate::progress::Progress;
 
 /// What to transfer.
@@ -37,6 +37,8 @@ pub struct TransferLandmarksOptions {
     pub no_affine: bool,
     /// ICP samples per mesh.
     pub samples: usize,
+    /// Which set of the template landmark file, and how a file without ids is named.
+    pub template_choice: FileChoice,
 }
 
 /// One transferred landmark.
@@ -92,14 +94,12 @@ pub fn transfer(
     progress: &dyn Progress,
 ) -> Result<TransferReport> {
     let template = load_mesh(&options.template_mesh, "--template-mesh")?;
-    let loaded = load_landmarks(
+    let loaded = load_chosen(
         &options.template_landmarks,
         Some(&template),
+        Some("--template-landmarks"),
+        &options.template_choice,
         None,
-        &LoadOptions {
-            role: Some("--template-landmarks".into()),
-            ..LoadOptions::default()
-        },
     )?;
     let notes = loaded.notes;
     let set = loaded.set;

@@ -23,7 +23,7 @@ use serde::{Deserialize, Deserializer, Serialize};
 use crate::compare::check_tolerance;
 use crate::error::Context as _;
 use crate::error::{PipelineError, Result};
-use crate::inputs::{load_landmarks, load_mesh, snap, LoadOptions, SetChoice, Snapped};
+use crate::inputs::{load_landmarks, load_mesh, snap, LoadOptions, Positional, SetChoice, Snapped};
 use crate::progress::Progress;
 use crate::register::{register_chin_axis, Registered};
 use crate::scale::{reference_length, scale_with, ScaleJob, ScaleMethod};
@@ -750,6 +750,12 @@ pub fn load_specimens_from(
         )));
     }
     let (frame, units) = (checked.frame, checked.units);
+    // Truth files are positional only with the manifest's `ids_in_scheme_order`.
+    let truth_positional = if checked.manifest.ids_in_scheme_order {
+        Positional::NameFrom(checked.scheme.clone())
+    } else {
+        Positional::Refuse
+    };
     let study = crate::study::load_some(checked, &|i| indices.contains(&i))?;
     let mut out = Vec::new();
     for &index in indices {
@@ -770,8 +776,9 @@ pub fn load_specimens_from(
                     None,
                     &LoadOptions {
                         role: Some("truth landmarks".into()),
-                        set: SetChoice::First,
+                        set: SetChoice::Named(entry.id.clone()),
                         convert_to: Some((frame, units)),
+                        positional: truth_positional.clone(),
                         ..LoadOptions::default()
                     },
                 )?;

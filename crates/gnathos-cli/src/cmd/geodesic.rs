@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use clap::ValueEnum;
 use gnathos_pipeline::geodesic::{geodesic, GeodesicMethod, GeodesicOptions};
 
+use crate::cmd::file_choice::FileChoiceArgs;
 use crate::output::outln;
 use crate::output::{print_json, print_notes};
 
@@ -32,7 +33,7 @@ impl MethodArg {
 /// Arguments of `gnathos geodesic`.
 #[derive(clap::Args)]
 #[command(
-    after_help = "Points (P) are given as:\n  x,y,z               a 3D point in mm, projected onto the closest surface point\n  v:INDEX             a mesh vertex (0-based)\n  LANDMARKS_FILE#ID   a landmark from any landmark file gnathos reads (e.g. jaw.mrk.json#7L)\n\nExamples:\n  gnathos geodesic jaw.ply --from v:10 --to v:2000 --json\n  gnathos geodesic jaw.ply --from marks.mrk.json#1 --to marks.mrk.json#7L --path path.csv\n  gnathos geodesic jaw.ply --from v:0 --field distance.ply      (distance at every vertex, colour-mapped)"
+    after_help = "Points (P) are given as:\n  x,y,z               a 3D point in mm, projected onto the closest surface point\n  v:INDEX             a mesh vertex (0-based)\n  LANDMARKS_FILE#ID   a landmark from any landmark file gnathos reads (e.g. jaw.mrk.json#7L);\n                      multi-specimen files need --specimen, files without ids (TPS)\n                      --ids-in-scheme-order\n\nExamples:\n  gnathos geodesic jaw.ply --from v:10 --to v:2000 --json\n  gnathos geodesic jaw.ply --from marks.mrk.json#1 --to marks.mrk.json#7L --path path.csv\n  gnathos geodesic jaw.ply --from class.tps#1 --to class.tps#7L --specimen S2 --ids-in-scheme-order\n  gnathos geodesic jaw.ply --from v:0 --field distance.ply      (distance at every vertex, colour-mapped)"
 )]
 pub struct Args {
     /// Mesh file.
@@ -55,6 +56,9 @@ pub struct Args {
     /// Refuse x,y,z or landmark points farther than this from the surface (mm).
     #[arg(long, value_name = "MM", default_value_t = 5.0)]
     pub max_offset: f64,
+    /// `--specimen`, `--ids-in-scheme-order` for `FILE#ID` points.
+    #[command(flatten)]
+    pub landmarks: FileChoiceArgs,
     /// Print the result as JSON.
     #[arg(long)]
     pub json: bool,
@@ -71,6 +75,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         path: args.path,
         field: args.field,
         max_offset: args.max_offset,
+        landmarks: args.landmarks.choice(None),
     })?;
     print_notes(&report.notes);
     if args.json {

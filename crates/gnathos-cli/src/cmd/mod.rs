@@ -5,6 +5,7 @@ pub mod compare;
 pub mod consensus;
 pub mod convert;
 pub mod demo;
+pub mod file_choice;
 pub mod geodesic;
 pub mod inspect;
 pub mod landmark;

@@ -7,6 +7,7 @@ use std::path::PathBuf;
 use clap::ValueEnum;
 use gnathos_pipeline::register::{register, RegisterMethod, RegisterOptions};
 
+use crate::cmd::file_choice::FileChoiceArgs;
 use crate::output::outln;
 use crate::output::{print_json, print_notes};
 
@@ -83,6 +84,12 @@ pub struct Args {
     /// ICP: iteration cap.
     #[arg(long, value_name = "N", default_value_t = 50)]
     pub icp_iterations: usize,
+    /// `--specimen` (both landmark files, unless --target-specimen), `--ids-in-scheme-order`.
+    #[command(flatten)]
+    pub landmark_files: FileChoiceArgs,
+    /// Which specimen of a multi-specimen target landmark file (name or 1-based index).
+    #[arg(long, value_name = "NAME|INDEX")]
+    pub target_specimen: Option<String>,
     /// Print the result as JSON.
     #[arg(long)]
     pub json: bool,
@@ -107,6 +114,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         output_landmarks: args.output_landmarks,
         icp_trim: args.icp_trim,
         icp_iterations: args.icp_iterations,
+        source_choice: args.landmark_files.choice(None),
+        target_choice: args.landmark_files.choice(args.target_specimen.as_ref()),
     })?;
     print_notes(&report.notes);
     let result = &report.result;

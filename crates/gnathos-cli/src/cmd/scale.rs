@@ -7,6 +7,7 @@ use clap::ValueEnum;
 use gnathos_pipeline::scale::ThirdDirection;
 use gnathos_pipeline::scale::{parse_pair, scale, ScaleMethod, ScaleOptions};
 
+use crate::cmd::file_choice::FileChoiceArgs;
 use crate::output::outln;
 use crate::output::{print_json, print_notes};
 
@@ -111,6 +112,12 @@ pub struct Args {
     /// TPS regularisation (0 = interpolating).
     #[arg(long, value_name = "LAMBDA", default_value_t = 0.0)]
     pub tps_lambda: f64,
+    /// `--specimen` (both landmark files, unless --target-specimen), `--ids-in-scheme-order`.
+    #[command(flatten)]
+    pub landmark_files: FileChoiceArgs,
+    /// Which specimen of a multi-specimen target landmark file (name or 1-based index).
+    #[arg(long, value_name = "NAME|INDEX")]
+    pub target_specimen: Option<String>,
     /// Print the result as JSON.
     #[arg(long)]
     pub json: bool,
@@ -136,6 +143,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             ThirdArg::One => ThirdDirection::One,
         },
         tps_lambda: args.tps_lambda,
+        source_choice: args.landmark_files.choice(None),
+        target_choice: args.landmark_files.choice(args.target_specimen.as_ref()),
     };
     let report = scale(&options)?;
     print_notes(&report.notes);

@@ -7,6 +7,7 @@ use std::path::PathBuf;
 
 use gnathos_pipeline::transfer::{transfer, TransferLandmarksOptions};
 
+use crate::cmd::file_choice::FileChoiceArgs;
 use crate::output::outln;
 use crate::output::{print_json, print_notes, CliProgress};
 
@@ -53,6 +54,9 @@ pub struct Args {
     /// ICP samples per mesh.
     #[arg(long, value_name = "N", default_value_t = 2000)]
     pub samples: usize,
+    /// `--specimen`, `--ids-in-scheme-order` for the template landmark file.
+    #[command(flatten)]
+    pub template: FileChoiceArgs,
     /// Print the result as JSON.
     #[arg(long)]
     pub json: bool,
@@ -71,6 +75,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             declare_frame: args.declare_frame,
             no_affine: args.no_affine,
             samples: args.samples,
+            template_choice: args.template.choice(None),
         },
         &CliProgress::new(args.json),
     )?;

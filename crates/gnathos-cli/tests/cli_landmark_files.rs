@@ -278,8 +278,20 @@ fn transfer_landmarks_names_a_positional_template() {
         &["--specimen", "1", "--ids-in-scheme-order"],
     ));
     ok_json(&transfer(&c.json[0], &b, &[]));
-    let (ja, jb) = (read_json(&a), read_json(&b));
-    assert_eq!(ja["landmarks"], jb["landmarks"]);
+    // The same landmarks at the same places (the TPS file keeps the scheme's order).
+    let by_id = |p: &Path| {
+        let mut v: Vec<(String, Value)> = read_json(p)["landmarks"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|l| (l["id"].as_str().unwrap().to_string(), l["position"].clone()))
+            .collect();
+        v.sort_by(|x, y| x.0.cmp(&y.0));
+        v
+    };
+    let (la, lb) = (by_id(&a), by_id(&b));
+    assert_eq!(la.len(), 31);
+    assert_eq!(la, lb);
 }
 
 #[test]
@@ -338,4 +350,47 @@ fn study_manifest_keys_choose_the_specimen_and_name_positional_files() {
     std::fs::write(&tps_manifest, &per_observation).unwrap();
     ok_json(&study(&tps_manifest, "out_tps2"));
     assert_eq!(results("out_tps2"), results("out_json"));
+}
+
+#[test]
+fn consensus_refuses_then_names_positional_observations() {
+    let dir = tempfile::tempdir().unwrap();
+    let c = class(dir.path());
+    let consensus = |files: &[&Path], out: &Path, extra: &[&str]| {
+        let mut cmd = gnathos();
+        cmd.arg("consensus");
+        for f in files {
+            cmd.arg(f);
+        }
+        cmd.arg("--mesh")
+            .arg(&c.meshes[1])
+            .arg("-o")
+            .arg(out)
+            .arg("--json")
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    let (a, b) = (c.dir.join("c_tps.json"), c.dir.join("c_json.json"));
+    let err = failed(&consensus(&[&c.tps], &a, &["--specimen", "S2"]));
+    assert!(err.contains("--ids-in-scheme-order"), "{err}");
+    ok_json(&consensus(
+        &[&c.tps, &c.tps],
+        &a,
+        &["--specimen", "S2", "--ids-in-scheme-order"],
+    ));
+    ok_json(&consensus(&[&c.json[1], &c.json[1]], &b, &[]));
+    let by_id = |p: &Path| {
+        let mut v: Vec<(String, Value)> = read_json(p)["landmarks"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|l| (l["id"].as_str().unwrap().to_string(), l["position"].clone()))
+            .collect();
+        v.sort_by(|x, y| x.0.cmp(&y.0));
+        v
+    };
+    let (la, lb) = (by_id(&a), by_id(&b));
+    assert_eq!(la.len(), 31);
+    assert_eq!(la, lb);
 }

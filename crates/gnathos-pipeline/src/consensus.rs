@@ -1,14 +1,15 @@
 //! The mean marking of several observations of one specimen, snapped (`gnathos consensus`).
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use gnathos_io::landmarks::{write_landmarks, LandmarkFormat, NamedLandmarkSet};
 use gnathos_morpho::observers::{consensus, Observation};
+use gnathos_morpho::scheme::Scheme;
 use gnathos_morpho::snap::SnapOptions;
 use serde::Serialize;
 
 use crate::error::{OrInput, Result};
-use crate::inputs::{load_landmarks, load_mesh_plain, LoadOptions, SetChoice};
+use crate::inputs::{load_landmarks, load_mesh_plain, LoadOptions, Positional, SetChoice};
 
 /// What to average.
 #[derive(Debug, Clone, PartialEq)]
@@ -24,6 +25,11 @@ pub struct ConsensusOptions {
     /// Which specimen of multi-specimen observation files (name or 1-based index); `None`:
     /// each file's only one (several without a choice is an error listing them).
     pub specimen: Option<String>,
+    /// Name the landmarks of files without ids (TPS, Morphologika) with the scheme's ids in
+    /// file order (`--ids-in-scheme-order`); without it such files are refused.
+    pub ids_in_scheme_order: bool,
+    /// The scheme whose ids `ids_in_scheme_order` assigns (`None`: paper31).
+    pub scheme: Option<String>,
 }
 
 /// What `gnathos consensus --json` prints.
@@ -48,6 +54,14 @@ pub fn run(options: &ConsensusOptions) -> Result<ConsensusReport> {
     let mut obs = Vec::new();
     let mut notes = Vec::new();
     let mut target = None;
+    let positional = if options.ids_in_scheme_order {
+        Positional::NameFrom(Scheme::resolve(
+            options.scheme.as_deref().unwrap_or("paper31"),
+            Path::new("."),
+        )?)
+    } else {
+        Positional::Refuse
+    };
     for (i, f) in options.observations.iter().enumerate() {
         // Every observation is brought into the mesh's frame and units (a note says what
         // was converted), so RAS and LPS copies or mm and cm copies average correctly; when
@@ -60,6 +74,7 @@ pub fn run(options: &ConsensusOptions) -> Result<ConsensusReport> {
             &LoadOptions {
                 set: SetChoice::Specimen(options.specimen.clone()),
                 convert_to: target,
+                positional: positional.clone(),
                 ..LoadOptions::default()
             },
         )?;

@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use gnathos_pipeline::consensus::{run as consensus, ConsensusOptions};
 
+use crate::cmd::file_choice::FileChoiceArgs;
 use crate::output::outln;
 use crate::output::{print_json_sorted, print_notes};
 
@@ -13,7 +14,8 @@ use crate::output::{print_json_sorted, print_notes};
     after_help = "Each file is one observation (observer x session) of the same specimen; the consensus is\n\
 the per-landmark mean, snapped to the surface. Every file is first converted to the mesh's\n\
 frame and units (to the first file's frame when the mesh declares none); a duplicated id is\n\
-an error. The output format follows OUT's extension\n\
+an error; files without ids (TPS) need --ids-in-scheme-order, multi-specimen files\n\
+--specimen. The output format follows OUT's extension\n\
 (.json gnathos, .mrk.json Slicer, .fcsv, .csv, .pts, .tps, .txt Morphologika).\n\n\
 Example:\n  gnathos consensus S1.O1.s1.json S1.O1.s2.json S1.O2.s1.json --mesh S1.ply -o S1.consensus.mrk.json"
 )]
@@ -30,9 +32,9 @@ pub struct Args {
     /// Refuse a consensus landmark farther than this from the surface (mm).
     #[arg(long, default_value_t = 5.0)]
     pub max_offset: f64,
-    /// Which specimen of multi-specimen observation files (name or 1-based index).
-    #[arg(long, value_name = "NAME|INDEX")]
-    pub specimen: Option<String>,
+    /// `--specimen` (of every observation file), `--ids-in-scheme-order`.
+    #[command(flatten)]
+    pub files: FileChoiceArgs,
     /// Print what was done as JSON.
     #[arg(long)]
     pub json: bool,
@@ -45,7 +47,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         mesh: args.mesh,
         out: args.out,
         max_offset: args.max_offset,
-        specimen: args.specimen,
+        specimen: args.files.specimen,
+        ids_in_scheme_order: args.files.ids_in_scheme_order,
+        scheme: args.files.scheme,
     })?;
     print_notes(&report.notes);
     if args.json {

@@ -96,7 +96,12 @@ fn class(dir: &Path) -> Class {
         assert_eq!(list.len(), order.len());
         j["landmarks"] = order
             .iter()
-            .map(|id| list.iter().find(|l| l["id"] == id.as_str()).unwrap().clone())
+            .map(|id| {
+                list.iter()
+                    .find(|l| l["id"] == id.as_str())
+                    .unwrap()
+                    .clone()
+            })
             .collect();
         let ordered = dir.join(format!("S{}.ordered.json", k + 1));
         std::fs::write(&ordered, serde_json::to_string(&j).unwrap()).unwrap();
@@ -121,7 +126,10 @@ fn class(dir: &Path) -> Class {
 
 fn assert_close(a: &Value, b: &Value, what: &str) {
     let (x, y) = (a.as_f64().unwrap(), b.as_f64().unwrap());
-    assert!((x - y).abs() <= 1e-9 * x.abs().max(1.0), "{what}: {x} vs {y}");
+    assert!(
+        (x - y).abs() <= 1e-9 * x.abs().max(1.0),
+        "{what}: {x} vs {y}"
+    );
 }
 
 #[test]
@@ -140,7 +148,10 @@ fn geodesic_file_points_need_specimen_and_ids_in_scheme_order() {
             .unwrap()
     };
     let err = failed(&geodesic(&[]));
-    assert!(err.contains("2 specimens") && err.contains("--specimen"), "{err}");
+    assert!(
+        err.contains("2 specimens") && err.contains("--specimen"),
+        "{err}"
+    );
     let err = failed(&geodesic(&["--specimen", "2"]));
     assert!(err.contains("--ids-in-scheme-order"), "{err}");
     assert!(err.contains("both.tps"), "{err}");
@@ -159,7 +170,11 @@ fn geodesic_file_points_need_specimen_and_ids_in_scheme_order() {
             .unwrap(),
     );
     assert_close(&tps["distance"], &json["distance"], "distance");
-    assert_close(&by_index["distance"], &json["distance"], "distance by index");
+    assert_close(
+        &by_index["distance"],
+        &json["distance"],
+        "distance by index",
+    );
     // The first specimen's 7L is elsewhere: the choice matters.
     let first = ok_json(&geodesic(&["--specimen", "1", "--ids-in-scheme-order"]));
     assert!(

@@ -99,9 +99,9 @@ pub fn geodesic(options: &GeodesicOptions) -> Result<GeodesicReport> {
     let from = resolve_with(&mesh, &options.from, options.max_offset, &options.landmarks)
         .context("--from")?;
     let to = match &options.to {
-        Some(t) => Some(
-            resolve_with(&mesh, t, options.max_offset, &options.landmarks).context("--to")?,
-        ),
+        Some(t) => {
+            Some(resolve_with(&mesh, t, options.max_offset, &options.landmarks).context("--to")?)
+        }
         None => None,
     };
     let mut notes = Vec::new();

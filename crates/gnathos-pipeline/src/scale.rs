@@ -10,9 +10,7 @@ use gnathos_mesh::{LandmarkSet, TriMesh};
 use serde::Serialize;
 
 use crate::error::{Context, OrInput, PipelineError, Result};
-use crate::inputs::{
-    load_chosen, load_mesh, snap, write_landmark_set, FileChoice, Snapped,
-};
+use crate::inputs::{load_chosen, load_mesh, snap, write_landmark_set, FileChoice, Snapped};
 
 /// A scaling method.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]

@@ -5,9 +5,9 @@ use std::path::{Path, PathBuf};
 
 use gnathos_mesh::TriMesh;
 use gnathos_morpho::measure::DistanceMethod;
-use gnathos_morpho::scheme::CheckOptions;
 use gnathos_morpho::observers::{Observation, ReferenceChoice, SpecimenObservations};
 pub use gnathos_morpho::ratios::RatioSummary;
+use gnathos_morpho::scheme::CheckOptions;
 use gnathos_morpho::study::{
     combine_study, measure_specimen, plan_study, CheckedManifest, LoadedStudy, Manifest,
     SpecimenStudy, StudyError, StudyOptions, StudyPlan, StudyResults,

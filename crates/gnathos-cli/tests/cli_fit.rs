@@ -808,15 +808,18 @@ fn validate_recovers_the_true_size_ratio_of_a_scaled_copy() {
         "--out",
         s(&out),
         "--methods",
-        "uniform,similarity,tps",
+        "uniform,growth,similarity,tps",
         "--json",
     ]);
     let rows = j["rows"].as_array().expect("rows");
-    assert_eq!(rows.len(), 2 * 3);
+    assert_eq!(rows.len(), 2 * 4);
     for r in rows {
         assert!(r["error"].is_null(), "{r}");
         // Geodesics and landmarks scale exactly: the recovered factor is 1.25 or 0.8 (1e-6 %),
-        // and the scaled, registered copy lies on the target (1e-6 mm).
+        // and the scaled, registered copy lies on the target (1e-6 mm). For `growth` that is
+        // the true growth map of a size change (the generator's `size`), s·I: s on the growth
+        // plane from the reference pair's geodesic ratio and across it from the bigonial
+        // width ratio (a wrong factor in any direction would leave the copy off the target).
         if r["method"] != "tps" {
             let e = r["scale_error_pct"].as_f64().expect("scale error");
             assert!(e.abs() < 1e-6, "scale error {e} %: {r}");

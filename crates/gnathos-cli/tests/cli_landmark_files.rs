@@ -409,3 +409,112 @@ fn consensus_refuses_then_names_positional_observations() {
     assert_eq!(la.len(), 31);
     assert_eq!(la, lb);
 }
+
+/// `src` without the landmarks `ids`, written to `out`.
+fn without(src: &Path, ids: &[&str], out: &Path) {
+    let mut j = read_json(src);
+    j["landmarks"]
+        .as_array_mut()
+        .unwrap()
+        .retain(|l| !ids.contains(&l["id"].as_str().unwrap()));
+    std::fs::write(out, serde_json::to_string(&j).unwrap()).unwrap();
+}
+
+#[test]
+fn scale_allow_missing_lists_what_it_left_out_and_uses_the_rest() {
+    let dir = tempfile::tempdir().unwrap();
+    let c = class(dir.path());
+    let out_mesh = c.dir.join("scaled.ply");
+    let scale = |source: &Path, target: &Path, method: &str, extra: &[&str]| {
+        gnathos()
+            .arg("scale")
+            .arg(&c.meshes[0])
+            .arg("--source-landmarks")
+            .arg(source)
+            .arg("--target-landmarks")
+            .arg(target)
+            .arg("--target-mesh")
+            .arg(&c.meshes[1])
+            .args(["--method", method, "--json", "-o"])
+            .arg(&out_mesh)
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    // Similarity with 13R absent from the target: refused, naming it; with --allow-missing
+    // the fit is exactly the one on the 30 landmarks both sets have.
+    let target_short = c.dir.join("target_short.json");
+    without(&c.json[1], &["13R"], &target_short);
+    let err = failed(&scale(&c.json[0], &target_short, "similarity", &[]));
+    assert!(
+        err.contains("landmark 13R") && err.contains("--allow-missing"),
+        "{err}"
+    );
+    let partial = ok_json(&scale(
+        &c.json[0],
+        &target_short,
+        "similarity",
+        &["--allow-missing"],
+    ));
+    let left: Vec<String> = partial["left_out"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|l| l["what"].as_str().unwrap().to_string())
+        .collect();
+    assert_eq!(left, ["landmark 13R"]);
+    assert!(partial["left_out"][0]["reason"]
+        .as_str()
+        .unwrap()
+        .contains("target"));
+    let source_short = c.dir.join("source_short.json");
+    without(&c.json[0], &["13R"], &source_short);
+    let both_short = ok_json(&scale(&source_short, &target_short, "similarity", &[]));
+    assert_eq!(both_short["left_out"].as_array().unwrap().len(), 0);
+    assert_eq!(partial["transform"], both_short["transform"]);
+    assert_close(&partial["scale"], &both_short["scale"], "similarity scale");
+
+    // Uniform with 7R absent from the source: the reference length is the 1–7L geodesic
+    // alone, as `gnathos geodesic` measures it.
+    let no_7r = c.dir.join("no_7r.json");
+    without(&c.json[0], &["7R"], &no_7r);
+    let err = failed(&scale(&no_7r, &c.json[1], "uniform", &[]));
+    assert!(err.contains("reference pair (1, 7R)"), "{err}");
+    // Growth lists the width it cannot measure too (the third factor falls back to s).
+    let err = failed(&scale(&no_7r, &c.json[1], "growth", &[]));
+    assert!(err.contains("bigonial width 7L–7R"), "{err}");
+    let j = ok_json(&scale(&no_7r, &c.json[1], "uniform", &["--allow-missing"]));
+    assert_eq!(j["left_out"][0]["what"], "reference pair (1, 7R)");
+    let g = ok_json(
+        &gnathos()
+            .arg("geodesic")
+            .arg(&c.meshes[0])
+            .arg("--from")
+            .arg(format!("{}#1", c.json[0].display()))
+            .arg("--to")
+            .arg(format!("{}#7L", c.json[0].display()))
+            .arg("--json")
+            .output()
+            .unwrap(),
+    );
+    let (r, d) = (
+        j["source_reference"].as_f64().unwrap(),
+        g["distance"].as_f64().unwrap(),
+    );
+    // Both snap to the closest surface point (the truth lies on the surface).
+    assert!((r - d).abs() < 1e-6, "reference {r} vs geodesic 1-7L {d}");
+    // Growth: the source's right masseter side is left out, the left one used.
+    let no_13r = c.dir.join("no_13r.json");
+    without(&c.json[0], &["13R"], &no_13r);
+    let err = failed(&scale(&no_13r, &c.json[1], "growth", &[]));
+    assert!(err.contains("masseter side 7R→13R"), "{err}");
+    let j = ok_json(&scale(&no_13r, &c.json[1], "growth", &["--allow-missing"]));
+    let left: Vec<&str> = j["left_out"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|l| l["what"].as_str().unwrap())
+        .collect();
+    assert_eq!(left, ["masseter side 7R→13R"]);
+    assert!(j["growth"]["factors"].is_array(), "{j}");
+}

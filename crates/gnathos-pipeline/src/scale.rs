@@ -246,6 +246,134 @@ pub fn landmark_rms(a: &LandmarkSet, b: &LandmarkSet) -> Option<f64> {
     (n > 0).then(|| (s / n as f64).sqrt())
 }
 
+/// A landmark, pair or direction a scaling could not use because a set lacks a landmark
+/// (listed in `--json` as `left_out`; refused unless `--allow-missing`).
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+pub struct LeftOut {
+    /// What was left out: `landmark 7R`, `reference pair (1, 7R)`, `masseter side 7L→13L`.
+    pub what: String,
+    /// Why: which landmark is not placed in which set.
+    pub reason: String,
+}
+
+impl LeftOut {
+    /// `{what}: {reason}`.
+    pub fn describe(&self) -> String {
+        format!("{}: {}", self.what, self.reason)
+    }
+}
+
+/// What `method` leaves out of scaling `source` onto `target` because one set lacks a
+/// landmark the other has or the method needs: for the correspondence fits (similarity,
+/// affine, tps, growth-two-factor) every landmark placed in one set only; for uniform and
+/// growth each side of the reference `pair` whose landmarks are not both placed (the
+/// reference length is then the other side's); for growth each masseter side (7→13) not
+/// placed in the source (or, two-factor, in the target), and the bigonial width 7L–7R of the
+/// paper's growth when a set lacks it (the third factor then falls back to s). Empty for
+/// complete sets.
+pub fn left_out(
+    method: ScaleMethod,
+    source: &LandmarkSet,
+    target: Option<&LandmarkSet>,
+    pair: &[String; 2],
+) -> Vec<LeftOut> {
+    let mut out = Vec::new();
+    let placed = |set: &LandmarkSet, id: &str| set.position(id).is_some();
+    let not_placed = |id: &str, which: &str| format!("{id} is not placed in the {which} landmarks");
+    let correspondence = matches!(
+        method,
+        ScaleMethod::Similarity
+            | ScaleMethod::Affine
+            | ScaleMethod::Tps
+            | ScaleMethod::GrowthTwoFactor
+    );
+    if let (true, Some(t)) = (correspondence, target) {
+        for l in source.landmarks.iter().filter(|l| l.position.is_some()) {
+            if !placed(t, &l.id) {
+                out.push(LeftOut {
+                    what: format!("landmark {}", l.id),
+                    reason: not_placed(&l.id, "target"),
+                });
+            }
+        }
+        for l in t.landmarks.iter().filter(|l| l.position.is_some()) {
+            if !placed(source, &l.id) {
+                out.push(LeftOut {
+                    what: format!("landmark {}", l.id),
+                    reason: not_placed(&l.id, "source"),
+                });
+            }
+        }
+    }
+    let sets: Vec<(&LandmarkSet, &str)> = std::iter::once((source, "source"))
+        .chain(target.map(|t| (t, "target")))
+        .collect();
+    if method.needs_reference() {
+        let direct = sets
+            .iter()
+            .all(|(s, _)| placed(s, &pair[0]) && placed(s, &pair[1]));
+        if !direct {
+            for side in ["L", "R"] {
+                let id = |base: &str, set: &LandmarkSet| {
+                    if placed(set, base) {
+                        base.to_string()
+                    } else {
+                        format!("{base}{side}")
+                    }
+                };
+                for (set, which) in &sets {
+                    let (a, b) = (id(&pair[0], set), id(&pair[1], set));
+                    let lacking: Vec<&String> =
+                        [&a, &b].into_iter().filter(|i| !placed(set, i)).collect();
+                    if let Some(first) = lacking.first() {
+                        out.push(LeftOut {
+                            what: format!("reference pair ({a}, {b})"),
+                            reason: not_placed(first, which),
+                        });
+                    }
+                }
+            }
+        }
+    }
+    if method == ScaleMethod::Growth && target.is_some() {
+        let (a, b) = GrowthOptions::paper(1.0).width;
+        for (set, which) in &sets {
+            if let Some(id) = [&a, &b].into_iter().find(|i| !placed(set, i)) {
+                out.push(LeftOut {
+                    what: format!("bigonial width {a}–{b}"),
+                    reason: format!(
+                        "{} (the factor across the growth plane falls back to s)",
+                        not_placed(id, which)
+                    ),
+                });
+            }
+        }
+    }
+    if matches!(method, ScaleMethod::Growth | ScaleMethod::GrowthTwoFactor) {
+        let o = GrowthOptions::default();
+        let growth_sets = if method == ScaleMethod::Growth {
+            &sets[..1]
+        } else {
+            &sets[..]
+        };
+        for side in &o.sides {
+            let (a, b) = (
+                format!("{}{side}", o.masseter.0),
+                format!("{}{side}", o.masseter.1),
+            );
+            for (set, which) in growth_sets {
+                if let Some(id) = [&a, &b].into_iter().find(|i| !placed(set, i)) {
+                    out.push(LeftOut {
+                        what: format!("masseter side {a}→{b}"),
+                        reason: not_placed(id, which),
+                    });
+                }
+            }
+        }
+    }
+    out
+}
+
 /// What `gnathos scale` does.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ScaleOptions {
@@ -277,6 +405,9 @@ pub struct ScaleOptions {
     pub source_choice: FileChoice,
     /// The same for the target landmark file.
     pub target_choice: FileChoice,
+    /// Scale with partial sets (`--allow-missing`): what a set lacks is left out and listed
+    /// ([`left_out`]); without it any such gap is an error listing every one.
+    pub allow_missing: bool,
 }
 
 /// What `gnathos scale --json` prints.
@@ -308,6 +439,9 @@ pub struct ScaleReport {
     pub landmark_rms: Option<f64>,
     /// Largest snapping offset of the source landmarks, mm.
     pub source_snap_max_offset: f64,
+    /// Landmarks, reference-pair sides and masseter sides left out because a set lacks a
+    /// landmark (only with `--allow-missing`; empty for complete sets).
+    pub left_out: Vec<LeftOut>,
     /// The transform (4×4 or TPS coefficients) as JSON.
     pub transform: serde_json::Value,
     /// Lines for the user (warnings).
@@ -359,6 +493,24 @@ pub fn scale(options: &ScaleOptions) -> Result<ScaleReport> {
         ));
     }
     let pair = &options.reference_pair;
+    let left = left_out(options.method, &source.set, target.as_ref(), pair);
+    if !left.is_empty() {
+        if !options.allow_missing {
+            let lines: Vec<String> = left.iter().map(LeftOut::describe).collect();
+            return Err(PipelineError::input(format!(
+                "{} scaling: the landmark sets do not match ({} gap(s)):\n  - {}\npass --allow-missing to scale with what both sets have (everything left out is listed)",
+                options.method.name(),
+                left.len(),
+                lines.join("\n  - ")
+            )));
+        }
+        for l in &left {
+            notes.push(format!(
+                "warning: left out (--allow-missing): {}",
+                l.describe()
+            ));
+        }
+    }
     let (mut source_reference, mut target_reference) = (None, None);
     if options.method.needs_reference() {
         source_reference = Some(reference_length(&mesh, &source, pair, "source mesh")?);
@@ -401,7 +553,7 @@ pub fn scale(options: &ScaleOptions) -> Result<ScaleReport> {
         target_reference,
         third: options.growth_third,
         tps_lambda: options.tps_lambda,
-        partial: false,
+        partial: options.allow_missing,
     };
     let scaled = scale_with(&job, options.method)?;
     gnathos_io::write_mesh(
@@ -440,6 +592,7 @@ pub fn scale(options: &ScaleOptions) -> Result<ScaleReport> {
         growth,
         landmark_rms,
         source_snap_max_offset: source.max_offset,
+        left_out: left,
         transform: serde_json::from_str(&text).unwrap_or(serde_json::Value::Null),
         notes,
     })

@@ -115,6 +115,11 @@ pub struct Args {
     /// `--specimen` (both landmark files, unless --target-specimen), `--ids-in-scheme-order`.
     #[command(flatten)]
     pub landmark_files: FileChoiceArgs,
+    /// Scale with partial landmark sets: landmarks placed in one set only, reference-pair
+    /// sides and masseter sides a set lacks are left out and listed (`left_out` in --json).
+    /// Without it any such gap is an error listing every one.
+    #[arg(long)]
+    pub allow_missing: bool,
     /// Which specimen of a multi-specimen target landmark file (name or 1-based index).
     #[arg(long, value_name = "NAME|INDEX")]
     pub target_specimen: Option<String>,
@@ -145,6 +150,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         tps_lambda: args.tps_lambda,
         source_choice: args.landmark_files.choice(None),
         target_choice: args.landmark_files.choice(args.target_specimen.as_ref()),
+        allow_missing: args.allow_missing,
     };
     let report = scale(&options)?;
     print_notes(&report.notes);

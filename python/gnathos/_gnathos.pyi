@@ -176,6 +176,7 @@ def scale(
     reference_pair: Tuple[str, str] = ("1", "7"),
     growth_third: str = "geometric-mean",
     tps_lambda: float = 0.0,
+    allow_missing: bool = False,
 ) -> Dict[str, Any]:
     """Scales a mandible to a target; ``gnathos scale --json`` keys plus ``V``, ``F``, ``landmarks``.
 

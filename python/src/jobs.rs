@@ -162,12 +162,14 @@ fn with_mesh<'py>(
 /// but uniform needs ``target_landmarks``; uniform needs ``reference_length`` (mm) or the
 /// target mesh ``target_V``, ``target_F`` with its landmarks. Returns the keys of
 /// ``gnathos scale --json`` (``scale``, ``source_reference``, ``target_reference``,
-/// ``growth``, ``landmark_rms``, ``transform``, ...) plus ``V``, ``F`` (the scaled mesh) and
-/// ``landmarks`` (the scaled source landmarks).
+/// ``growth``, ``landmark_rms``, ``left_out``, ``transform``, ...) plus ``V``, ``F`` (the
+/// scaled mesh) and ``landmarks`` (the scaled source landmarks). Sets that do not match (a
+/// landmark placed in one only, a reference or masseter side absent) are an error unless
+/// ``allow_missing=True``: then what is left out is listed in ``left_out`` ({what, reason}).
 ///
 /// >>> s = gnathos.scale(V, F, "a.json", method="similarity", target_landmarks="b.json")  # doctest: +SKIP
 #[pyfunction]
-#[pyo3(signature = (V, F, source_landmarks, *, method, target_landmarks = None, target_V = None, target_F = None, reference_length = None, reference_pair = ("1".to_string(), "7".to_string()), growth_third = "geometric-mean", tps_lambda = 0.0))]
+#[pyo3(signature = (V, F, source_landmarks, *, method, target_landmarks = None, target_V = None, target_F = None, reference_length = None, reference_pair = ("1".to_string(), "7".to_string()), growth_third = "geometric-mean", tps_lambda = 0.0, allow_missing = false))]
 pub fn scale<'py>(
     py: Python<'py>,
     V: &Bound<'py, PyAny>,
@@ -181,6 +183,7 @@ pub fn scale<'py>(
     reference_pair: (String, String),
     growth_third: &str,
     tps_lambda: f64,
+    allow_missing: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
     let mesh = convert::mesh(V, F, ["V", "F"])?;
     let (source, notes) = convert::landmarks_in(source_landmarks, "source_landmarks")?;
@@ -197,7 +200,7 @@ pub fn scale<'py>(
     let method = ScaleMethod::from_name(method).ok_or_else(|| {
         input(
             py,
-            format!("method={method:?}: use uniform, growth, similarity, affine or tps"),
+            format!("method={method:?}: use unscaled, uniform, growth, growth-two-factor, similarity, affine or tps"),
         )
     })?;
     let third = match growth_third.trim() {
@@ -223,6 +226,7 @@ pub fn scale<'py>(
                 reference_pair: &pair,
                 growth_third: third,
                 tps_lambda,
+                allow_missing,
             })
         })
         .py_err(py)?;

@@ -188,6 +188,15 @@ def test_scale_recovers_a_known_factor(cls):
     assert u["reference_pair"] == ["1", "7"]
     with pytest.raises(gnathos.InputError, match="target reference length"):
         gnathos.scale(V, F, src, method="uniform")
+    # A target lacking 7L: refused without allow_missing; with it the fit on the other 30
+    # landmarks is still the exact 1.1 (they all follow the same similarity) and 7L is listed.
+    partial = {k: p for k, p in target.items() if k != "7L"}
+    with pytest.raises(gnathos.InputError, match="7L"):
+        gnathos.scale(V, F, src, method="similarity", target_landmarks=partial)
+    p = gnathos.scale(V, F, src, method="similarity", target_landmarks=partial, allow_missing=True)
+    assert p["scale"] == pytest.approx(1.1, abs=1e-9)
+    assert any("7L" in l["what"] for l in p["left_out"]), p["left_out"]
+    assert s["left_out"] == []
 
 
 def rotation(axis, angle):

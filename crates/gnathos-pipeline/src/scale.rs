@@ -10,7 +10,7 @@ use gnathos_mesh::{LandmarkSet, TriMesh};
 use serde::Serialize;
 
 use crate::error::{Context, OrInput, PipelineError, Result};
-use crate::inputs::{load_landmarks, load_mesh, snap, write_landmark_set, LoadOptions, Snapped};
+use crate::inputs::{load_chosen, load_mesh, snap, write_landmark_set, FileChoice, Snapped};
 
 /// A scaling method.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
@@ -246,6 +246,134 @@ pub fn landmark_rms(a: &LandmarkSet, b: &LandmarkSet) -> Option<f64> {
     (n > 0).then(|| (s / n as f64).sqrt())
 }
 
+/// A landmark, pair or direction a scaling could not use because a set lacks a landmark
+/// (listed in `--json` as `left_out`; refused unless `--allow-missing`).
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+pub struct LeftOut {
+    /// What was left out: `landmark 7R`, `reference pair (1, 7R)`, `masseter side 7L→13L`.
+    pub what: String,
+    /// Why: which landmark is not placed in which set.
+    pub reason: String,
+}
+
+impl LeftOut {
+    /// `{what}: {reason}`.
+    pub fn describe(&self) -> String {
+        format!("{}: {}", self.what, self.reason)
+    }
+}
+
+/// What `method` leaves out of scaling `source` onto `target` because one set lacks a
+/// landmark the other has or the method needs: for the correspondence fits (similarity,
+/// affine, tps, growth-two-factor) every landmark placed in one set only; for uniform and
+/// growth each side of the reference `pair` whose landmarks are not both placed (the
+/// reference length is then the other side's); for growth each masseter side (7→13) not
+/// placed in the source (or, two-factor, in the target), and the bigonial width 7L–7R of the
+/// paper's growth when a set lacks it (the third factor then falls back to s). Empty for
+/// complete sets.
+pub fn left_out(
+    method: ScaleMethod,
+    source: &LandmarkSet,
+    target: Option<&LandmarkSet>,
+    pair: &[String; 2],
+) -> Vec<LeftOut> {
+    let mut out = Vec::new();
+    let placed = |set: &LandmarkSet, id: &str| set.position(id).is_some();
+    let not_placed = |id: &str, which: &str| format!("{id} is not placed in the {which} landmarks");
+    let correspondence = matches!(
+        method,
+        ScaleMethod::Similarity
+            | ScaleMethod::Affine
+            | ScaleMethod::Tps
+            | ScaleMethod::GrowthTwoFactor
+    );
+    if let (true, Some(t)) = (correspondence, target) {
+        for l in source.landmarks.iter().filter(|l| l.position.is_some()) {
+            if !placed(t, &l.id) {
+                out.push(LeftOut {
+                    what: format!("landmark {}", l.id),
+                    reason: not_placed(&l.id, "target"),
+                });
+            }
+        }
+        for l in t.landmarks.iter().filter(|l| l.position.is_some()) {
+            if !placed(source, &l.id) {
+                out.push(LeftOut {
+                    what: format!("landmark {}", l.id),
+                    reason: not_placed(&l.id, "source"),
+                });
+            }
+        }
+    }
+    let sets: Vec<(&LandmarkSet, &str)> = std::iter::once((source, "source"))
+        .chain(target.map(|t| (t, "target")))
+        .collect();
+    if method.needs_reference() {
+        let direct = sets
+            .iter()
+            .all(|(s, _)| placed(s, &pair[0]) && placed(s, &pair[1]));
+        if !direct {
+            for side in ["L", "R"] {
+                let id = |base: &str, set: &LandmarkSet| {
+                    if placed(set, base) {
+                        base.to_string()
+                    } else {
+                        format!("{base}{side}")
+                    }
+                };
+                for (set, which) in &sets {
+                    let (a, b) = (id(&pair[0], set), id(&pair[1], set));
+                    let lacking: Vec<&String> =
+                        [&a, &b].into_iter().filter(|i| !placed(set, i)).collect();
+                    if let Some(first) = lacking.first() {
+                        out.push(LeftOut {
+                            what: format!("reference pair ({a}, {b})"),
+                            reason: not_placed(first, which),
+                        });
+                    }
+                }
+            }
+        }
+    }
+    if method == ScaleMethod::Growth && target.is_some() {
+        let (a, b) = GrowthOptions::paper(1.0).width;
+        for (set, which) in &sets {
+            if let Some(id) = [&a, &b].into_iter().find(|i| !placed(set, i)) {
+                out.push(LeftOut {
+                    what: format!("bigonial width {a}–{b}"),
+                    reason: format!(
+                        "{} (the factor across the growth plane falls back to s)",
+                        not_placed(id, which)
+                    ),
+                });
+            }
+        }
+    }
+    if matches!(method, ScaleMethod::Growth | ScaleMethod::GrowthTwoFactor) {
+        let o = GrowthOptions::default();
+        let growth_sets = if method == ScaleMethod::Growth {
+            &sets[..1]
+        } else {
+            &sets[..]
+        };
+        for side in &o.sides {
+            let (a, b) = (
+                format!("{}{side}", o.masseter.0),
+                format!("{}{side}", o.masseter.1),
+            );
+            for (set, which) in growth_sets {
+                if let Some(id) = [&a, &b].into_iter().find(|i| !placed(set, i)) {
+                    out.push(LeftOut {
+                        what: format!("masseter side {a}→{b}"),
+                        reason: not_placed(id, which),
+                    });
+                }
+            }
+        }
+    }
+    out
+}
+
 /// What `gnathos scale` does.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ScaleOptions {
@@ -273,6 +401,13 @@ pub struct ScaleOptions {
     pub growth_third: ThirdDirection,
     /// TPS regularisation (0 = interpolating).
     pub tps_lambda: f64,
+    /// Which set of the source landmark file, and how a file without ids is named.
+    pub source_choice: FileChoice,
+    /// The same for the target landmark file.
+    pub target_choice: FileChoice,
+    /// Scale with partial sets (`--allow-missing`): what a set lacks is left out and listed
+    /// ([`left_out`]); without it any such gap is an error listing every one.
+    pub allow_missing: bool,
 }
 
 /// What `gnathos scale --json` prints.
@@ -304,6 +439,9 @@ pub struct ScaleReport {
     pub landmark_rms: Option<f64>,
     /// Largest snapping offset of the source landmarks, mm.
     pub source_snap_max_offset: f64,
+    /// Landmarks, reference-pair sides and masseter sides left out because a set lacks a
+    /// landmark (only with `--allow-missing`; empty for complete sets).
+    pub left_out: Vec<LeftOut>,
     /// The transform (4×4 or TPS coefficients) as JSON.
     pub transform: serde_json::Value,
     /// Lines for the user (warnings).
@@ -334,6 +472,9 @@ pub struct ScaleInputs<'a> {
     pub growth_third: ThirdDirection,
     /// TPS regularisation (0 = interpolating).
     pub tps_lambda: f64,
+    /// Scale with what both sets have; what is left out is listed ([`left_out`]). Without it
+    /// any such gap is an error listing every one.
+    pub allow_missing: bool,
 }
 
 /// The result of [`scale_loaded`]: the scaled mesh and landmarks, and the figures of
@@ -363,6 +504,8 @@ pub struct ScaleOutcome {
     pub landmark_rms: Option<f64>,
     /// Largest snapping offset of the source landmarks, mm.
     pub source_snap_max_offset: f64,
+    /// What the method could not use ([`left_out`]; empty unless `allow_missing`).
+    pub left_out: Vec<LeftOut>,
     /// The transform (4×4 or TPS coefficients) as JSON.
     pub transform: serde_json::Value,
     /// Lines for the user (warnings).
@@ -389,6 +532,24 @@ pub fn scale_loaded(inputs: &ScaleInputs<'_>) -> Result<ScaleOutcome> {
         ));
     }
     let pair = inputs.reference_pair;
+    let left = left_out(inputs.method, &source.set, target.as_ref(), pair);
+    if !left.is_empty() {
+        if !inputs.allow_missing {
+            let lines: Vec<String> = left.iter().map(LeftOut::describe).collect();
+            return Err(PipelineError::input(format!(
+                "{} scaling: the landmark sets do not match ({} gap(s)):\n  - {}\npass --allow-missing to scale with what both sets have (everything left out is listed)",
+                inputs.method.name(),
+                left.len(),
+                lines.join("\n  - ")
+            )));
+        }
+        for l in &left {
+            notes.push(format!(
+                "warning: left out (--allow-missing): {}",
+                l.describe()
+            ));
+        }
+    }
     let (mut source_reference, mut target_reference) = (None, None);
     if inputs.method.needs_reference() {
         source_reference = Some(reference_length(mesh, &source, pair, "source mesh")?);
@@ -431,7 +592,7 @@ pub fn scale_loaded(inputs: &ScaleInputs<'_>) -> Result<ScaleOutcome> {
         target_reference,
         third: inputs.growth_third,
         tps_lambda: inputs.tps_lambda,
-        partial: false,
+        partial: inputs.allow_missing,
     };
     let scaled = scale_with(&job, inputs.method)?;
     let (scale, growth) = match &scaled.warp {
@@ -457,6 +618,7 @@ pub fn scale_loaded(inputs: &ScaleInputs<'_>) -> Result<ScaleOutcome> {
         growth,
         landmark_rms,
         source_snap_max_offset: source.max_offset,
+        left_out: left,
         transform,
         scaled,
         notes,
@@ -467,14 +629,12 @@ pub fn scale_loaded(inputs: &ScaleInputs<'_>) -> Result<ScaleOutcome> {
 pub fn scale(options: &ScaleOptions) -> Result<ScaleReport> {
     let mut notes = Vec::new();
     let mesh = load_mesh(&options.source_mesh, "the source mesh")?;
-    let src = load_landmarks(
+    let src = load_chosen(
         &options.source_landmarks,
         Some(&mesh),
+        Some("--source-landmarks"),
+        &options.source_choice,
         None,
-        &LoadOptions {
-            role: Some("--source-landmarks".into()),
-            ..LoadOptions::default()
-        },
     )?;
     notes.extend(src.notes);
     let target_mesh = match &options.target_mesh {
@@ -483,14 +643,12 @@ pub fn scale(options: &ScaleOptions) -> Result<ScaleReport> {
     };
     let target = match &options.target_landmarks {
         Some(p) => {
-            let t = load_landmarks(
+            let t = load_chosen(
                 p,
                 target_mesh.as_ref(),
+                Some("--target-landmarks"),
+                &options.target_choice,
                 None,
-                &LoadOptions {
-                    role: Some("--target-landmarks".into()),
-                    ..LoadOptions::default()
-                },
             )?;
             notes.extend(t.notes);
             Some(t.set)
@@ -507,6 +665,7 @@ pub fn scale(options: &ScaleOptions) -> Result<ScaleReport> {
         reference_pair: &options.reference_pair,
         growth_third: options.growth_third,
         tps_lambda: options.tps_lambda,
+        allow_missing: options.allow_missing,
     })?;
     notes.extend(outcome.notes);
     let scaled = &outcome.scaled;
@@ -536,6 +695,7 @@ pub fn scale(options: &ScaleOptions) -> Result<ScaleReport> {
         growth: outcome.growth,
         landmark_rms: outcome.landmark_rms,
         source_snap_max_offset: outcome.source_snap_max_offset,
+        left_out: outcome.left_out,
         transform: outcome.transform,
         notes,
     })

@@ -7,6 +7,7 @@ use clap::ValueEnum;
 use gnathos_pipeline::scale::ThirdDirection;
 use gnathos_pipeline::scale::{parse_pair, scale, ScaleMethod, ScaleOptions};
 
+use crate::cmd::file_choice::FileChoiceArgs;
 use crate::output::outln;
 use crate::output::{print_json, print_notes};
 
@@ -62,8 +63,11 @@ pub enum ThirdArg {
 Methods and what they need:\n  uniform     geodesic reference length on the source mesh (pair --reference-pair, default 1,7: menton to\n              gonion, averaged over L/R) and on the target: --target-mesh with --target-landmarks, or\n              --reference-length. Scales about the source landmark centroid; the pose is kept.\n  growth      the paper's (§4.3): the reference lengths as for uniform give one factor s = R_target/R_source,\n              applied along the vertical chin (3->1) and masseter (7->13) directions (s*I on that plane,\n              whatever their angle, which is reported); across the plane the bigonial width ratio 7L-7R\n              measured on --target-landmarks, else s. Pose kept.\n  growth-two-factor  --target-landmarks. Straight-line ratios of 3-1 and 7-13 along their directions,\n              the third by --growth-third. Pose kept.\n  unscaled    nothing: the mesh is written unchanged (a baseline).\n  similarity  --target-landmarks (>= 3). Umeyama; the result lies on the target.\n  affine      --target-landmarks (>= 4, not coplanar). Least squares; lies on the target.\n  tps         --target-landmarks (>= 4). Thin-plate spline, landmarks land exactly (--tps-lambda > 0 smooths).\n\
 Source landmarks are snapped onto the source mesh first (refused beyond 5 mm), target landmarks onto\n\
 --target-mesh when it is given. The transform JSON is a 4x4 target_from_source matrix (row-major, mm);\n\
-for tps it holds the spline coefficients. Either can be applied to other meshes with `gnathos apply`.\n\n\
-Examples:\n  gnathos scale S1.ply --source-landmarks S1.json --method uniform --target-mesh S2.ply --target-landmarks S2.json -o S1_to_S2.ply\n  gnathos scale S1.ply --source-landmarks S1.json --method uniform --reference-length 92.5 -o S1_scaled.ply --transform t.json\n  gnathos scale S1.ply --source-landmarks S1.json --method tps --target-landmarks palpated.fcsv -o warped.ply --json"
+for tps it holds the spline coefficients. Either can be applied to other meshes with `gnathos apply`.\n\
+Partial sets: a landmark placed in one set only, a reference-pair side or masseter side a set lacks is an\n\
+error listing every gap; --allow-missing scales with the rest and lists each one (`left_out` in --json).\n\
+Files without ids (TPS) need --ids-in-scheme-order; multi-specimen files --specimen / --target-specimen.\n\n\
+Examples:\n  gnathos scale S1.ply --source-landmarks S1.json --method uniform --target-mesh S2.ply --target-landmarks S2.json -o S1_to_S2.ply\n  gnathos scale S1.ply --source-landmarks S1.json --method uniform --reference-length 92.5 -o S1_scaled.ply --transform t.json\n  gnathos scale S1.ply --source-landmarks S1.json --method tps --target-landmarks palpated.fcsv --allow-missing -o warped.ply --json"
 )]
 pub struct Args {
     /// Source mesh.
@@ -111,6 +115,17 @@ pub struct Args {
     /// TPS regularisation (0 = interpolating).
     #[arg(long, value_name = "LAMBDA", default_value_t = 0.0)]
     pub tps_lambda: f64,
+    /// `--specimen` (both landmark files, unless --target-specimen), `--ids-in-scheme-order`.
+    #[command(flatten)]
+    pub landmark_files: FileChoiceArgs,
+    /// Scale with partial landmark sets: landmarks placed in one set only, reference-pair
+    /// sides and masseter sides a set lacks are left out and listed (`left_out` in --json).
+    /// Without it any such gap is an error listing every one.
+    #[arg(long)]
+    pub allow_missing: bool,
+    /// Which specimen of a multi-specimen target landmark file (name or 1-based index).
+    #[arg(long, value_name = "NAME|INDEX")]
+    pub target_specimen: Option<String>,
     /// Print the result as JSON.
     #[arg(long)]
     pub json: bool,
@@ -136,6 +151,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             ThirdArg::One => ThirdDirection::One,
         },
         tps_lambda: args.tps_lambda,
+        source_choice: args.landmark_files.choice(None),
+        target_choice: args.landmark_files.choice(args.target_specimen.as_ref()),
+        allow_missing: args.allow_missing,
     };
     let report = scale(&options)?;
     print_notes(&report.notes);

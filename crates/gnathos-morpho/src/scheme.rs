@@ -240,7 +240,7 @@ impl SetProblem {
             ),
             SetProblem::Absent { id } => (
                 None,
-                format!("id {id} is absent (mark it missing in the file, or allow missing landmarks with --allow-missing to measure without it)"),
+                format!("id {id} is absent (mark it missing in the file, or, for measure and landmarks check, allow missing landmarks with --allow-missing to measure without it; a study manifest's files need every scheme id, placed or marked missing)"),
             ),
             SetProblem::Positional {
                 landmarks,

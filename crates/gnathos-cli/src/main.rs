@@ -120,7 +120,9 @@ fn main() {
         Ok(cli) => cli,
         Err(e) => e.exit(),
     };
-    let result = run(cli.command).and_then(|()| Ok(output::flush_stdout()?));
+    let result = run(cli.command)
+        .and_then(|()| Ok(output::finish_streams()?))
+        .and_then(|()| Ok(output::flush_stdout()?));
     let Err(e) = result else {
         return;
     };
@@ -169,6 +171,11 @@ fn print_json_error(e: &anyhow::Error) {
         "error": { "kind": kind, "message": message, "file": file, "place": place },
     });
     let text = serde_json::to_string_pretty(&doc).unwrap_or_default();
+    if output::results_to_stderr() {
+        // stdout carries an output file (`-o -`): the error document goes with the results.
+        let _ = writeln!(std::io::stderr().lock(), "{text}");
+        return;
+    }
     // stdout may be the very thing that failed: then stderr already has the message.
     let _ = writeln!(std::io::stdout().lock(), "{text}");
 }

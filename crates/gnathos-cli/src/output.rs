@@ -4,6 +4,7 @@
 
 use std::fmt;
 use std::io::{IsTerminal, Write};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Mutex, OnceLock};
 use std::time::Instant;
 
@@ -29,10 +30,83 @@ impl StdoutError {
     }
 }
 
-/// Writes formatted text on stdout; [`outln!`] calls it.
+/// Set when a command's output file is `-`: standard output carries that file, so the
+/// printed results (text or `--json`) go to stderr.
+static RESULTS_TO_STDERR: AtomicBool = AtomicBool::new(false);
+
+/// True when standard output carries an output file (`-o -`) and results go to stderr.
+pub fn results_to_stderr() -> bool {
+    RESULTS_TO_STDERR.load(Ordering::Relaxed)
+}
+
+/// Writes formatted text on stdout (stderr when stdout carries an output file); [`outln!`]
+/// calls it.
 pub fn write_stdout(args: fmt::Arguments<'_>) -> Result<(), StdoutError> {
+    if results_to_stderr() {
+        // stderr gone: nothing left to tell.
+        let _ = std::io::stderr().lock().write_fmt(args);
+        return Ok(());
+    }
     let mut out = std::io::stdout().lock();
     out.write_fmt(args).map_err(StdoutError)
+}
+
+/// `-` on a command line: checks that at most one input (`inputs`: flag and path) and one
+/// output is `-`, reads standard input for the pipeline when an input is `-` (its format
+/// named by `input_format`), and sends the printed results to stderr when an output is `-`
+/// (written in `output_format`; [`finish_streams`] writes it once the command is done).
+pub fn streams(
+    inputs: &[(&str, Option<&std::path::Path>)],
+    outputs: &[(&str, Option<&std::path::Path>)],
+    input_format: Option<&str>,
+    output_format: Option<&str>,
+) -> anyhow::Result<()> {
+    let dashes = |list: &[(&str, Option<&std::path::Path>)]| -> Vec<String> {
+        list.iter()
+            .filter(|(_, p)| p.is_some_and(|p| p.as_os_str() == "-"))
+            .map(|(flag, _)| flag.to_string())
+            .collect()
+    };
+    let ins = dashes(inputs);
+    if ins.len() > 1 {
+        anyhow::bail!(
+            "only one input can be standard input (`-`), but {} are: give the others as files",
+            ins.join(" and ")
+        );
+    }
+    let outs = dashes(outputs);
+    if outs.len() > 1 {
+        anyhow::bail!(
+            "only one output can be standard output (`-`), but {} are: give the others as files",
+            outs.join(" and ")
+        );
+    }
+    if !ins.is_empty() {
+        if std::io::stdin().is_terminal() {
+            anyhow::bail!(
+                "{} is `-` (standard input), but standard input is a terminal: pipe a file in (`cat FILE | gnathos ...`) or give its path",
+                ins[0]
+            );
+        }
+        let mut bytes = Vec::new();
+        std::io::Read::read_to_end(&mut std::io::stdin().lock(), &mut bytes)
+            .map_err(|e| anyhow::anyhow!("reading standard input ({}): {e}", ins[0]))?;
+        gnathos_pipeline::stdio::provide_input(bytes, input_format);
+    }
+    if !outs.is_empty() {
+        gnathos_pipeline::stdio::set_output_format(output_format);
+        RESULTS_TO_STDERR.store(true, Ordering::Relaxed);
+    }
+    Ok(())
+}
+
+/// Writes the output kept for `-` (if any) to standard output; `main` calls it after a
+/// command succeeded.
+pub fn finish_streams() -> Result<(), StdoutError> {
+    match gnathos_pipeline::stdio::take_output() {
+        Some(bytes) => write_stdout_bytes(&bytes),
+        None => Ok(()),
+    }
 }
 
 /// Writes raw bytes (a mesh) on stdout.

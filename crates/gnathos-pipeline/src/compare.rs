@@ -175,6 +175,6 @@ pub fn write_csv(out: &Path, mesh: &TriMesh, values: &[f64]) -> Result<()> {
     for (i, (p, d)) in mesh.positions().iter().zip(values).enumerate() {
         let _ = writeln!(s, "{i},{},{},{},{d}", p.x, p.y, p.z);
     }
-    gnathos_io::write_atomic(out, s.as_bytes())?;
+    crate::stdio::write_bytes(out, s.as_bytes())?;
     Ok(())
 }

@@ -2,7 +2,9 @@
 
 use std::path::{Path, PathBuf};
 
-use gnathos_io::landmarks::{write_landmarks, LandmarkFormat, NamedLandmarkSet};
+use gnathos_io::landmarks::NamedLandmarkSet;
+
+use crate::stdio::write_landmarks;
 use gnathos_morpho::observers::{consensus, Observation};
 use gnathos_morpho::scheme::Scheme;
 use gnathos_morpho::snap::SnapOptions;
@@ -100,7 +102,7 @@ pub fn run(options: &ConsensusOptions) -> Result<ConsensusReport> {
         &snap,
         &options.mesh.display().to_string(),
     )?;
-    let format = LandmarkFormat::from_path(&options.out).or_input(|| {
+    let format = crate::stdio::landmark_output_format(&options.out)?.or_input(|| {
         format!(
             "cannot tell the landmark format from '{}': use .json, .mrk.json, .fcsv, .csv, .pts, .tps or .txt",
             options.out.display()

@@ -95,7 +95,7 @@ pub fn geodesic(options: &GeodesicOptions) -> Result<GeodesicReport> {
             "--path needs --method exact (paths are traced through the exact solution)",
         ));
     }
-    let mesh = gnathos_io::read_mesh(&options.mesh)?.mesh;
+    let mesh = crate::inputs::load_mesh_plain(&options.mesh)?;
     let from = resolve_with(&mesh, &options.from, options.max_offset, &options.landmarks)
         .context("--from")?;
     let to = match &options.to {

@@ -9,9 +9,7 @@
 
 use std::path::{Path, PathBuf};
 
-use gnathos_io::landmarks::{
-    read_landmarks, select_specimen, write_landmarks, LandmarkFormat, NamedLandmarkSet,
-};
+use gnathos_io::landmarks::{read_landmarks, select_specimen, LandmarkFormat, NamedLandmarkSet};
 use gnathos_mesh::{
     convert_landmarks, Conversion, ConversionTarget, Frame, LandmarkSet, SourcePlace, SurfacePoint,
     TriMesh, Units,
@@ -22,15 +20,43 @@ use gnathos_morpho::{snap_to_surface, SnapOptions};
 use crate::error::{Context, PipelineError, Result};
 
 /// Reads a mesh file; errors start with `reading {role}` (e.g. `the source mesh`, `--target-mesh`).
+/// `-` is standard input as handed over with [`crate::stdio::provide_input`].
 pub fn load_mesh(path: &Path, role: &str) -> Result<TriMesh> {
-    Ok(gnathos_io::read_mesh(path)
+    Ok(read_mesh_file(path)
         .with_context(|| format!("reading {role}"))?
         .mesh)
 }
 
-/// Reads a mesh file; errors are the reader's own (`jaw.stl:line 3: ...`).
+/// Reads a mesh file; errors are the reader's own (`jaw.stl:line 3: ...`). `-` is standard
+/// input (see [`crate::stdio`]).
 pub fn load_mesh_plain(path: &Path) -> Result<TriMesh> {
-    Ok(gnathos_io::read_mesh(path)?.mesh)
+    Ok(read_mesh_file(path)?.mesh)
+}
+
+/// Reads a mesh file with what the file declared; `-` is standard input.
+pub fn read_mesh_file(path: &Path) -> Result<gnathos_io::MeshFile> {
+    if crate::stdio::is_stream(path) {
+        return crate::stdio::read_mesh_input();
+    }
+    Ok(gnathos_io::read_mesh(path)?)
+}
+
+/// Reads every landmark set of a file (format from its name and content); `-` is standard
+/// input (format named with [`crate::stdio::provide_input`]).
+pub fn read_landmark_sets(path: &Path) -> Result<Vec<NamedLandmarkSet>> {
+    if crate::stdio::is_stream(path) {
+        return Ok(crate::stdio::read_landmarks_input()?.0);
+    }
+    Ok(read_landmarks(path)?)
+}
+
+/// The landmark format a file is read in (`-`: standard input's), None when unknown.
+pub fn landmark_format_of(path: &Path) -> Option<LandmarkFormat> {
+    if crate::stdio::is_stream(path) {
+        return crate::stdio::read_landmarks_input().ok().map(|(_, f)| f);
+    }
+    let text = std::fs::read_to_string(path).unwrap_or_default();
+    gnathos_io::landmarks::detect_format(path, &text)
 }
 
 /// Which landmark set of a file to use.
@@ -141,7 +167,53 @@ pub fn load_landmarks(
         Some(role) => e.context(format!("reading {role}")),
         None => e,
     };
-    let sets = read_landmarks(path).map_err(|e| with_role(e.into()))?;
+    let sets = read_landmark_sets(path).map_err(with_role)?;
+    load_from_sets(sets, path, mesh, scheme, options)
+}
+
+/// [`load_landmarks`] of landmark text already in memory (`bytes` in `format`; `name`
+/// names it in messages): the same choice, checks and conversion.
+pub fn load_landmarks_bytes(
+    bytes: &[u8],
+    format: LandmarkFormat,
+    name: &Path,
+    mesh: Option<&TriMesh>,
+    scheme: Option<&Scheme>,
+    options: &LoadOptions,
+) -> Result<Loaded> {
+    let with_role = |e: PipelineError| match &options.role {
+        Some(role) => e.context(format!("reading {role}")),
+        None => e,
+    };
+    let text = std::str::from_utf8(bytes).map_err(|e| {
+        let offset = e.valid_up_to();
+        with_role(
+            PipelineError::new(
+                crate::ErrorKind::LandmarkFormat,
+                format!(
+                    "{}: expected UTF-8 text, found an invalid byte at offset {offset}",
+                    name.display()
+                ),
+            )
+            .with_file(name),
+        )
+    })?;
+    let sets = gnathos_io::landmarks::parse_landmarks(text, format, name)
+        .map_err(|e| with_role(e.into()))?;
+    load_from_sets(sets, name, mesh, scheme, options)
+}
+
+fn load_from_sets(
+    sets: Vec<NamedLandmarkSet>,
+    path: &Path,
+    mesh: Option<&TriMesh>,
+    scheme: Option<&Scheme>,
+    options: &LoadOptions,
+) -> Result<Loaded> {
+    let with_role = |e: PipelineError| match &options.role {
+        Some(role) => e.context(format!("reading {role}")),
+        None => e,
+    };
     let n = sets.len();
     if n == 0 {
         let message = match &options.role {
@@ -440,14 +512,14 @@ pub fn snap(mesh: &TriMesh, set: &LandmarkSet, context: &str) -> Result<Snapped>
     })
 }
 
-/// Writes one landmark set; the format follows the extension (gnathos JSON when unknown).
+/// Writes one landmark set; the format follows the extension (gnathos JSON when unknown);
+/// `-` keeps it for standard output (see [`crate::stdio`]).
 pub fn write_landmark_set(path: &Path, set: &LandmarkSet) -> Result<()> {
-    write_landmarks(
+    let format = crate::stdio::output_landmark_format(
         path,
-        &[NamedLandmarkSet::new(None, set.clone())],
         LandmarkFormat::from_path(path).unwrap_or(LandmarkFormat::GnathosJson),
     )?;
-    Ok(())
+    crate::stdio::write_landmarks(path, &[NamedLandmarkSet::new(None, set.clone())], format)
 }
 
 /// `path.display()` as an owned string (the form paths take in reports).

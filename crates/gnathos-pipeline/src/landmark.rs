@@ -15,7 +15,9 @@
 use std::path::{Path, PathBuf};
 
 use gnathos_fit::landmark::{place_landmarks, LandmarkOptions, Template};
-use gnathos_io::landmarks::{write_landmarks, LandmarkFormat, NamedLandmarkSet};
+use gnathos_io::landmarks::{LandmarkFormat, NamedLandmarkSet};
+
+use crate::stdio::write_landmarks;
 use gnathos_io::MeshFormat;
 use gnathos_mesh::nalgebra::Vector3;
 use gnathos_mesh::{Frame, LandmarkSet, Units};
@@ -430,7 +432,10 @@ pub fn landmark(
         .with_context(|| format!("writing {}", options.output.display()))?;
     let mut text = serde_json::to_string_pretty(&provenance)?;
     text.push('\n');
-    gnathos_io::write_atomic(&sidecar, text.as_bytes())?;
+    // Landmarks on standard output: no file to put the sidecar beside.
+    if !crate::stdio::is_stream(&options.output) {
+        gnathos_io::write_atomic(&sidecar, text.as_bytes())?;
+    }
 
     let spreads: Vec<f64> = placed
         .iter()

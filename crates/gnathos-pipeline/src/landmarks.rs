@@ -6,9 +6,7 @@
 
 use std::path::{Path, PathBuf};
 
-use gnathos_io::landmarks::{
-    detect_format, read_landmarks, write_landmarks, LandmarkFormat, NamedLandmarkSet,
-};
+use gnathos_io::landmarks::{LandmarkFormat, NamedLandmarkSet};
 use gnathos_mesh::{convert_landmarks, Conversion, ConversionTarget, LandmarkSet, SourcePlace};
 pub use gnathos_mesh::{Frame, Units};
 pub use gnathos_morpho::scheme::CheckOptions;
@@ -19,11 +17,8 @@ use serde::Serialize;
 use crate::error::{ErrorKind, OrInput, PipelineError, Result};
 use crate::inputs::{load_landmarks, load_mesh, shown, LoadOptions, SetChoice};
 
-/// The format of a landmark file as [`read_landmarks`] would take it (name and content).
-fn format_of(path: &Path) -> Option<LandmarkFormat> {
-    let text = std::fs::read_to_string(path).unwrap_or_default();
-    detect_format(path, &text)
-}
+use crate::inputs::{landmark_format_of as format_of, read_landmark_sets as read_landmarks};
+use crate::stdio::write_landmarks;
 
 /// What `gnathos landmarks convert` does.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -106,7 +101,7 @@ fn declare<T: Copy + PartialEq + std::fmt::Display>(
 /// needs `from_frame` (or `from_units`).
 pub fn convert(options: &ConvertOptions) -> Result<ConvertReport> {
     let input = &options.input;
-    let output_format = LandmarkFormat::from_path(&options.output).or_input(|| {
+    let output_format = crate::stdio::landmark_output_format(&options.output)?.or_input(|| {
         format!(
             "cannot tell the landmark format from '{}': use .json, .mrk.json, .fcsv, .csv, .pts, .tps or .txt",
             options.output.display()

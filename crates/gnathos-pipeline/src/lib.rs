@@ -56,6 +56,7 @@ pub mod progress;
 pub mod register;
 pub mod scale;
 pub mod shard;
+pub mod stdio;
 pub mod study;
 pub mod synth;
 pub mod transfer;

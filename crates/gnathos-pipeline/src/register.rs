@@ -210,14 +210,14 @@ pub fn register(options: &RegisterOptions) -> Result<RegisterReport> {
         }
     };
     let moved = result.transform.apply_to_mesh(&mesh)?;
-    gnathos_io::write_mesh(
+    crate::stdio::write_mesh(
         &options.output,
         &moved,
         &gnathos_io::WriteOptions::default(),
     )?;
     let text = result.transform.to_json_string();
     if let Some(t) = &options.transform {
-        gnathos_io::write_atomic(t, text.as_bytes())?;
+        crate::stdio::write_bytes(t, text.as_bytes())?;
     }
     if let Some(p) = &options.output_landmarks {
         write_landmark_set(p, &result.transform.apply_landmarks(&source))?;

@@ -556,14 +556,14 @@ pub fn scale(options: &ScaleOptions) -> Result<ScaleReport> {
         partial: options.allow_missing,
     };
     let scaled = scale_with(&job, options.method)?;
-    gnathos_io::write_mesh(
+    crate::stdio::write_mesh(
         &options.output,
         &scaled.mesh,
         &gnathos_io::WriteOptions::default(),
     )?;
     let text = scaled.warp.to_json_string();
     if let Some(t) = &options.transform {
-        gnathos_io::write_atomic(t, text.as_bytes())?;
+        crate::stdio::write_bytes(t, text.as_bytes())?;
     }
     if let Some(p) = &options.output_landmarks {
         write_landmark_set(p, &scaled.landmarks)?;

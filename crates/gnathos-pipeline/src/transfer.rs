@@ -5,7 +5,9 @@
 use std::path::PathBuf;
 
 use gnathos_fit::{transfer_landmarks, TransferOptions};
-use gnathos_io::landmarks::{write_landmarks, LandmarkFormat, NamedLandmarkSet};
+use gnathos_io::landmarks::{LandmarkFormat, NamedLandmarkSet};
+
+use crate::stdio::write_landmarks;
 use gnathos_mesh::nalgebra::Vector3;
 use gnathos_mesh::Frame;
 use gnathos_morpho::scheme::Scheme;

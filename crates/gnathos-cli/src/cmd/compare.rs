@@ -18,10 +18,11 @@ Distances are signed by B's outward normal: positive when A's vertex lies outsid
 (the metrology convention; exact on closed, outward-wound meshes). Statistics (mean, SD, RMS, max,\n\
 percentiles) are over |d|; within_tolerance is the percentage of vertices with |d| <= --tolerance.\n\
 The Hausdorff distance is the larger of the two maxima.\n\n\
-Examples:\n  gnathos compare scaled.ply target.ply\n  gnathos compare scaled.ply target.ply --json | jq .a_to_b.rms\n  gnathos compare scaled.ply target.ply --unsigned --colored map.ply      (green 0 -> red max, map.colorbar.svg)\n  gnathos compare scaled.ply target.ply --colored map.glb --csv dist.csv --tolerance 2"
+Examples:\n  gnathos compare scaled.ply target.ply\n  gnathos compare scaled.ply target.ply --json | jq .a_to_b.rms\n  gnathos compare scaled.ply target.ply --unsigned --colored map.ply      (green 0 -> red max, map.colorbar.svg)\n  gnathos compare scaled.ply target.ply --colored map.glb --csv dist.csv --tolerance 2\n  cat scan.stl | gnathos compare - target.ply --format stl --csv - > dist.csv"
 )]
 pub struct Args {
-    /// First mesh (A; the coloured map and the CSV are on its vertices).
+    /// First mesh (A; the coloured map and the CSV are on its vertices). Either A or B may
+    /// be `-` (standard input, with --format).
     pub a: PathBuf,
     /// Second mesh (B).
     pub b: PathBuf,
@@ -35,6 +36,9 @@ pub struct Args {
     /// Tolerance for the percentage of vertices within it, mm.
     #[arg(long, value_name = "MM", default_value_t = 3.0)]
     pub tolerance: f64,
+    /// Format of the input given as `-` (standard input): stl, ply, obj, off or glb.
+    #[arg(long, value_name = "FORMAT")]
+    pub format: Option<String>,
     /// Unsigned distances (no inside/outside sign; faster on open meshes, sequential colours).
     #[arg(long)]
     pub unsigned: bool,
@@ -68,6 +72,12 @@ pub(crate) fn print_text(c: &Comparison, signed: bool) -> anyhow::Result<()> {
 
 /// Runs `compare`.
 pub fn run(args: Args) -> anyhow::Result<()> {
+    crate::output::streams(
+        &[("A", Some(&args.a)), ("B", Some(&args.b))],
+        &[("--csv", args.csv.as_deref())],
+        args.format.as_deref(),
+        None,
+    )?;
     let signed = !args.unsigned;
     let report = compare(&CompareOptions {
         a: args.a,

@@ -35,6 +35,13 @@ pub struct Args {
     /// `--specimen` (of every observation file), `--ids-in-scheme-order`.
     #[command(flatten)]
     pub files: FileChoiceArgs,
+    /// Format of OUT given as `-` (standard output; the printed results then go to stderr).
+    #[arg(long, value_name = "FORMAT")]
+    pub format: Option<String>,
+    /// Format of the input given as `-` (standard input): a mesh format (stl, ply, obj, off,
+    /// glb) or a landmark format (json, mrk-json, fcsv, csv, csv-wide, pts, morphologika, tps).
+    #[arg(long, value_name = "FORMAT")]
+    pub input_format: Option<String>,
     /// Print what was done as JSON.
     #[arg(long)]
     pub json: bool,
@@ -42,6 +49,18 @@ pub struct Args {
 
 /// Runs `consensus`.
 pub fn run(args: Args) -> anyhow::Result<()> {
+    let mut inputs: Vec<(&str, Option<&std::path::Path>)> = args
+        .observations
+        .iter()
+        .map(|p| ("an observation file", Some(p.as_path())))
+        .collect();
+    inputs.push(("--mesh", Some(&args.mesh)));
+    crate::output::streams(
+        &inputs,
+        &[("--out", Some(&args.out))],
+        args.input_format.as_deref(),
+        args.format.as_deref(),
+    )?;
     let report = consensus(&ConsensusOptions {
         observations: args.observations,
         mesh: args.mesh,

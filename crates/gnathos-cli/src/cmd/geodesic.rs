@@ -36,7 +36,7 @@ impl MethodArg {
     after_help = "Points (P) are given as:\n  x,y,z               a 3D point in mm, projected onto the closest surface point\n  v:INDEX             a mesh vertex (0-based)\n  LANDMARKS_FILE#ID   a landmark from any landmark file gnathos reads (e.g. jaw.mrk.json#7L);\n                      multi-specimen files need --specimen, files without ids (TPS)\n                      --ids-in-scheme-order\n\nExamples:\n  gnathos geodesic jaw.ply --from v:10 --to v:2000 --json\n  gnathos geodesic jaw.ply --from marks.mrk.json#1 --to marks.mrk.json#7L --path path.csv\n  gnathos geodesic jaw.ply --from class.tps#1 --to class.tps#7L --specimen S2 --ids-in-scheme-order\n  gnathos geodesic jaw.ply --from v:0 --field distance.ply      (distance at every vertex, colour-mapped)"
 )]
 pub struct Args {
-    /// Mesh file.
+    /// Mesh file (`-`: standard input, with --format).
     pub mesh: PathBuf,
     /// Source point.
     #[arg(long, value_name = "P")]
@@ -53,6 +53,9 @@ pub struct Args {
     /// Write the distance from --from at every vertex to a PLY (scalar `geodesic_distance` + colours).
     #[arg(long, value_name = "OUT.ply")]
     pub field: Option<PathBuf>,
+    /// Format of the mesh given as `-` (standard input): stl, ply, obj, off or glb.
+    #[arg(long, value_name = "FORMAT")]
+    pub format: Option<String>,
     /// Refuse x,y,z or landmark points farther than this from the surface (mm).
     #[arg(long, value_name = "MM", default_value_t = 5.0)]
     pub max_offset: f64,
@@ -66,6 +69,12 @@ pub struct Args {
 
 /// Runs `geodesic`.
 pub fn run(args: Args) -> anyhow::Result<()> {
+    crate::output::streams(
+        &[("MESH", Some(&args.mesh))],
+        &[],
+        args.format.as_deref(),
+        None,
+    )?;
     let path = args.path.clone();
     let report = geodesic(&GeodesicOptions {
         mesh: args.mesh,

@@ -22,13 +22,14 @@ A landmark whose templates disagree by more than --spread-warning mm is flagged:
 Example:\n  gnathos synth --out tpl --specimens 4 --seed 1\n  \
 gnathos landmark jaw.ply --templates tpl -o jaw.mrk.json --declare-frame RAS")]
 pub struct Args {
-    /// The mesh that receives the landmarks.
+    /// The mesh that receives the landmarks (`-`: standard input, with --input-format).
     #[arg(value_name = "MESH")]
     pub mesh: PathBuf,
     /// Folder of templates or a study manifest (see below).
     #[arg(long, value_name = "DIR|MANIFEST")]
     pub templates: PathBuf,
-    /// Output landmark file; the format follows the extension unless --format is given.
+    /// Output landmark file; the format follows the extension unless --format is given (`-`:
+    /// standard output, with --format; no provenance sidecar then, the results go to stderr).
     #[arg(short = 'o', long = "output", value_name = "OUT")]
     pub output: PathBuf,
     /// Landmark scheme: `paper31` or a scheme TOML file; the output holds its ids in order.
@@ -37,6 +38,9 @@ pub struct Args {
     /// Output format name (json, csv-long, csv-wide, mrk-json, fcsv, pts, morphologika, tps).
     #[arg(long, value_name = "FMT")]
     pub format: Option<String>,
+    /// Format of MESH given as `-` (standard input): stl, ply, obj, off or glb.
+    #[arg(long, value_name = "FORMAT")]
+    pub input_format: Option<String>,
     /// Name of the landmark set in the output (default: the mesh's file stem).
     #[arg(long, value_name = "NAME")]
     pub name: Option<String>,
@@ -56,6 +60,12 @@ pub struct Args {
 
 /// Runs `landmark`.
 pub fn run(args: Args) -> anyhow::Result<()> {
+    crate::output::streams(
+        &[("MESH", Some(&args.mesh))],
+        &[("--output", Some(&args.output))],
+        args.input_format.as_deref(),
+        args.format.as_deref(),
+    )?;
     let report = landmark(
         &LandmarkJobOptions {
             mesh: args.mesh,

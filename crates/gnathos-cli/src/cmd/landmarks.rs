@@ -32,12 +32,12 @@ missing (Slicer: positionStatus \"missing\"; fcsv: status; TPS/.pts: as the form
 Converting to another frame negates x and y (RAS <-> LPS); units are scaled. Nothing is\n\
 assumed: a file that declares no frame or units (TPS, .pts, Morphologika, CSV) needs\n\
 --from-frame / --from-units before it can be converted. The output is written atomically.\n\n\
-Examples:\n  gnathos landmarks convert jaw.mrk.json jaw.fcsv\n  gnathos landmarks convert jaw.fcsv jaw_lps.mrk.json --to-frame LPS\n  gnathos landmarks convert class.tps class_mm.tps --from-units cm --to-units mm"
+Examples:\n  gnathos landmarks convert jaw.mrk.json jaw.fcsv\n  gnathos landmarks convert jaw.fcsv jaw_lps.mrk.json --to-frame LPS\n  gnathos landmarks convert class.tps class_mm.tps --from-units cm --to-units mm\n  cat jaw.fcsv | gnathos landmarks convert - - --input-format fcsv --format mrk-json > jaw.mrk.json"
 )]
 pub struct ConvertArgs {
-    /// Input landmark file (any format gnathos reads).
+    /// Input landmark file (any format gnathos reads; `-`: standard input).
     pub input: PathBuf,
-    /// Output landmark file.
+    /// Output landmark file (`-`: standard output).
     pub output: PathBuf,
     /// Frame to write: RAS or LPS (default: keep the file's).
     #[arg(long, value_name = "RAS|LPS")]
@@ -54,6 +54,13 @@ pub struct ConvertArgs {
     /// Convert only this specimen of a multi-specimen file (name or 1-based index).
     #[arg(long, value_name = "NAME|INDEX")]
     pub specimen: Option<String>,
+    /// Format of OUTPUT given as `-` (standard output; the printed results then go to
+    /// stderr): json, mrk-json, fcsv, csv, csv-wide, pts, morphologika or tps (default json).
+    #[arg(long, value_name = "FORMAT")]
+    pub format: Option<String>,
+    /// Format of INPUT given as `-` (standard input); JSON is recognised without it.
+    #[arg(long, value_name = "FORMAT")]
+    pub input_format: Option<String>,
     /// Print what was done as JSON.
     #[arg(long)]
     pub json: bool,
@@ -93,6 +100,10 @@ pub struct CheckArgs {
     /// Landmarks farther than this from the mesh surface are problems (mm).
     #[arg(long, default_value_t = 5.0)]
     pub max_offset: f64,
+    /// Format of the input given as `-` (standard input): a landmark format for the file
+    /// (JSON is recognised without it) or a mesh format for --mesh.
+    #[arg(long, value_name = "FORMAT")]
+    pub format: Option<String>,
     /// Print the report as JSON.
     #[arg(long)]
     pub json: bool,
@@ -107,6 +118,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 }
 
 fn run_convert(args: ConvertArgs) -> anyhow::Result<()> {
+    crate::output::streams(
+        &[("INPUT", Some(&args.input))],
+        &[("OUTPUT", Some(&args.output))],
+        args.input_format.as_deref(),
+        args.format.as_deref(),
+    )?;
     let report = convert(&ConvertOptions {
         input: args.input,
         output: args.output,
@@ -138,6 +155,15 @@ fn run_convert(args: ConvertArgs) -> anyhow::Result<()> {
 }
 
 fn run_check(args: CheckArgs) -> anyhow::Result<()> {
+    crate::output::streams(
+        &[
+            ("the landmark file", Some(&args.input)),
+            ("--mesh", args.mesh.as_deref()),
+        ],
+        &[],
+        args.format.as_deref(),
+        None,
+    )?;
     let report = check(&CheckFileOptions {
         input: args.input,
         scheme: (!args.no_scheme).then_some(args.scheme),

@@ -17,13 +17,13 @@ refused above 5 mm). Lengths are along the surface unless --method euclidean.\n\
 Duplicated, unknown and absent ids are errors naming their line or JSON path; --allow-missing\n\
 measures around absent landmarks. Files without ids (TPS, Morphologika) need\n\
 --ids-in-scheme-order; multi-specimen files need --specimen.\n\n\
-Examples:\n  gnathos measure --mesh jaw.ply --landmarks jaw.mrk.json\n  gnathos measure --mesh jaw.ply --landmarks marks.fcsv --method heat --csv > pairs.csv\n  gnathos measure --mesh jaw.ply --landmarks class.tps --specimen S2 --ids-in-scheme-order --json"
+Examples:\n  gnathos measure --mesh jaw.ply --landmarks jaw.mrk.json\n  gnathos measure --mesh jaw.ply --landmarks marks.fcsv --method heat --csv > pairs.csv\n  gnathos measure --mesh jaw.ply --landmarks class.tps --specimen S2 --ids-in-scheme-order --json\n  cat jaw.ply | gnathos measure --mesh - --format ply --landmarks jaw.mrk.json"
 )]
 pub struct Args {
-    /// Mandible mesh.
+    /// Mandible mesh (`-`: standard input, with --format).
     #[arg(long)]
     pub mesh: PathBuf,
-    /// Landmark file (any format gnathos reads). Its frame and units are converted to the
+    /// Landmark file (any format gnathos reads; `-`: standard input, with --format). Its frame and units are converted to the
     /// mesh's (a note says what was converted); its ids are checked against the scheme.
     #[arg(long)]
     pub landmarks: PathBuf,
@@ -51,6 +51,10 @@ pub struct Args {
     /// Refuse landmarks farther than this from the surface (mm).
     #[arg(long, default_value_t = 5.0)]
     pub max_offset: f64,
+    /// Format of the input given as `-` (standard input): a mesh format (stl, ply, obj, off,
+    /// glb) or a landmark format (json, mrk-json, fcsv, csv, csv-wide, pts, morphologika, tps).
+    #[arg(long, value_name = "FORMAT")]
+    pub format: Option<String>,
     /// Print JSON.
     #[arg(long, conflicts_with = "csv")]
     pub json: bool,
@@ -61,6 +65,15 @@ pub struct Args {
 
 /// Runs `measure`.
 pub fn run(args: Args) -> anyhow::Result<()> {
+    crate::output::streams(
+        &[
+            ("--mesh", Some(&args.mesh)),
+            ("--landmarks", Some(&args.landmarks)),
+        ],
+        &[],
+        args.format.as_deref(),
+        None,
+    )?;
     let measured = measure(&MeasureOptions {
         mesh: args.mesh,
         landmarks: args.landmarks,

@@ -126,6 +126,14 @@ pub struct Args {
     /// Which specimen of a multi-specimen target landmark file (name or 1-based index).
     #[arg(long, value_name = "NAME|INDEX")]
     pub target_specimen: Option<String>,
+    /// Format of an output given as `-` (standard output; the printed results then go to
+    /// stderr): a mesh format (stl, ply, obj, off, glb) for the mesh, a landmark format
+    /// (json, mrk-json, fcsv, ...) for --out-landmarks.
+    #[arg(long, value_name = "FORMAT")]
+    pub format: Option<String>,
+    /// Format of the input given as `-` (standard input): a mesh or landmark format.
+    #[arg(long, value_name = "FORMAT")]
+    pub input_format: Option<String>,
     /// Print the result as JSON.
     #[arg(long)]
     pub json: bool,
@@ -133,6 +141,21 @@ pub struct Args {
 
 /// Runs `scale`.
 pub fn run(args: Args) -> anyhow::Result<()> {
+    crate::output::streams(
+        &[
+            ("SOURCE_MESH", Some(&args.source_mesh)),
+            ("--source-landmarks", Some(&args.source_landmarks)),
+            ("--target-mesh", args.target_mesh.as_deref()),
+            ("--target-landmarks", args.target_landmarks.as_deref()),
+        ],
+        &[
+            ("--out", Some(&args.output)),
+            ("--transform", args.transform.as_deref()),
+            ("--out-landmarks", args.output_landmarks.as_deref()),
+        ],
+        args.input_format.as_deref(),
+        args.format.as_deref(),
+    )?;
     let reference_pair = parse_pair(&args.reference_pair)?;
     let transform_file = args.transform.clone();
     let options = ScaleOptions {

@@ -29,7 +29,9 @@ pub struct Args {
     /// Target mesh that receives the landmarks.
     #[arg(long, value_name = "TARGET")]
     pub mesh: PathBuf,
-    /// Output landmark file; the format follows the extension unless --format is given.
+    /// Output landmark file; the format follows the extension unless --format is given
+    /// (`-`: standard output, with --format; the printed results then go to stderr). Any one
+    /// input may be `-` (standard input, with --input-format).
     #[arg(
         short = 'o',
         long = "out",
@@ -40,6 +42,10 @@ pub struct Args {
     /// Output format name (json, csv-long, csv-wide, mrk-json, fcsv, pts, morphologika, tps).
     #[arg(long, value_name = "FMT")]
     pub format: Option<String>,
+    /// Format of the input given as `-` (standard input): a mesh format (stl, ply, obj, off,
+    /// glb) or a landmark format (json, mrk-json, fcsv, csv, csv-wide, pts, morphologika, tps).
+    #[arg(long, value_name = "FORMAT")]
+    pub input_format: Option<String>,
     /// Name of the landmark set in the output (the specimen id for multi-set formats).
     #[arg(long, value_name = "NAME")]
     pub name: Option<String>,
@@ -64,6 +70,16 @@ pub struct Args {
 
 /// Runs `transfer-landmarks`.
 pub fn run(args: Args) -> anyhow::Result<()> {
+    crate::output::streams(
+        &[
+            ("--template-mesh", Some(&args.template_mesh)),
+            ("--template-landmarks", Some(&args.template_landmarks)),
+            ("--mesh", Some(&args.mesh)),
+        ],
+        &[("--out", Some(&args.output))],
+        args.input_format.as_deref(),
+        args.format.as_deref(),
+    )?;
     let report = transfer(
         &TransferLandmarksOptions {
             template_mesh: args.template_mesh,

@@ -94,10 +94,15 @@ fn measure_reads_the_mesh_or_the_landmarks_from_standard_input() {
 
     // A mesh on stdin needs its format, and the message says how to give it.
     let mut cmd = gnathos();
-    cmd.args(["measure", "--mesh", "-", "--landmarks"]).arg(&marks);
+    cmd.args(["measure", "--mesh", "-", "--landmarks"])
+        .arg(&marks);
     let out = piped(cmd, &std::fs::read(&mesh).unwrap());
     assert_eq!(out.status.code(), Some(1));
-    assert!(text(&out.stderr).contains("--format"), "{}", text(&out.stderr));
+    assert!(
+        text(&out.stderr).contains("--format"),
+        "{}",
+        text(&out.stderr)
+    );
 }
 
 #[test]
@@ -118,7 +123,11 @@ fn only_one_input_can_be_standard_input() {
     cmd.args(["compare", "-", "-", "--format", "ply"]);
     let out = piped(cmd, b"");
     assert_eq!(out.status.code(), Some(1));
-    assert!(text(&out.stderr).contains("A and B"), "{}", text(&out.stderr));
+    assert!(
+        text(&out.stderr).contains("A and B"),
+        "{}",
+        text(&out.stderr)
+    );
 }
 
 #[test]
@@ -133,7 +142,10 @@ fn landmarks_convert_streams_both_ways_and_round_trips() {
     assert!(out.status.success(), "{}", text(&out.stderr));
     let fcsv = text(&out.stdout);
     assert!(fcsv.starts_with("# Markups fiducial file"), "{fcsv}");
-    assert!(text(&out.stderr).contains("fcsv"), "the report goes to stderr");
+    assert!(
+        text(&out.stderr).contains("fcsv"),
+        "the report goes to stderr"
+    );
     let rows = fcsv.lines().filter(|l| !l.starts_with('#')).count();
     assert_eq!(rows, original["landmarks"].as_array().unwrap().len());
     // fcsv in (named with --input-format), JSON out: the same positions as the original.
@@ -184,7 +196,9 @@ fn scale_writes_its_mesh_to_standard_output_and_its_report_to_stderr() {
     let mut cmd = gnathos();
     cmd.args(["scale", "-", "--input-format", "ply", "--source-landmarks"])
         .arg(&marks)
-        .args(["--method", "unscaled", "-o", "-", "--format", "ply", "--json"]);
+        .args([
+            "--method", "unscaled", "-o", "-", "--format", "ply", "--json",
+        ]);
     let out = piped(cmd, &std::fs::read(&mesh).unwrap());
     assert!(out.status.success(), "{}", text(&out.stderr));
     assert_eq!(out.stdout, std::fs::read(&file_out).unwrap());

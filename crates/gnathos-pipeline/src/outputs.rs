@@ -50,6 +50,34 @@ pub struct ManifestEntry {
     pub bytes: u64,
     /// SHA-256 of the content, lowercase hex.
     pub sha256: String,
+    /// The schema of a JSON file: its own `"schema"` key, or for the files that are bare
+    /// arrays (kept so for the scripts that read them) the name in [`ARRAY_SCHEMAS`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub schema: Option<String>,
+}
+
+/// Output files that are top-level JSON arrays (as they have been since they were first
+/// written, so scripts indexing them keep working) and the schema `manifest.json` records
+/// for each: a reader checks the manifest entry instead of a key in the file.
+pub const ARRAY_SCHEMAS: [(&str, &str); 3] = [
+    ("validation.json", "gnathos/validation-rows/1"),
+    ("summary.json", "gnathos/validation-summary/1"),
+    ("table2.json", "gnathos/table2/1"),
+];
+
+/// The schema of a JSON output file (see [`ManifestEntry::schema`]).
+fn schema_of(name: &str, bytes: &[u8]) -> Option<String> {
+    if !name.ends_with(".json") {
+        return None;
+    }
+    if let Some((_, schema)) = ARRAY_SCHEMAS.iter().find(|(n, _)| *n == name) {
+        return Some((*schema).to_string());
+    }
+    #[derive(serde::Deserialize)]
+    struct Head {
+        schema: Option<String>,
+    }
+    serde_json::from_slice::<Head>(bytes).ok()?.schema
 }
 
 /// The `manifest.json` of an output folder.
@@ -112,6 +140,7 @@ pub fn write_manifest(dir: &Path, command: &str) -> Result<OutputManifest> {
                 path: rel,
                 bytes: bytes.len() as u64,
                 sha256: sha256_hex(&bytes),
+                schema: schema_of(&name, &bytes),
             });
         }
     }
@@ -125,4 +154,45 @@ pub fn write_manifest(dir: &Path, command: &str) -> Result<OutputManifest> {
         .map_err(|e| PipelineError::input(format!("cannot encode {MANIFEST}: {e}")))?;
     gnathos_io::write_atomic(&dir.join(MANIFEST), format!("{text}\n").as_bytes())?;
     Ok(manifest)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_manifest_carries_the_schema_of_json_files_arrays_included() {
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        std::fs::write(d.join("validation.json"), b"[{\"method\": \"tps\"}]\n").unwrap();
+        std::fs::write(
+            d.join("results.json"),
+            b"{\"schema\": \"gnathos/study/1\", \"x\": 1}\n",
+        )
+        .unwrap();
+        std::fs::write(d.join("other.json"), b"[1, 2]\n").unwrap();
+        std::fs::write(d.join("summary.csv"), b"a,b\n").unwrap();
+        let m = write_manifest(d, "validate").unwrap();
+        let schema = |p: &str| {
+            m.files
+                .iter()
+                .find(|f| f.path == p)
+                .unwrap()
+                .schema
+                .clone()
+        };
+        assert_eq!(
+            schema("validation.json").as_deref(),
+            Some("gnathos/validation-rows/1")
+        );
+        assert_eq!(schema("results.json").as_deref(), Some("gnathos/study/1"));
+        assert_eq!(schema("other.json"), None);
+        assert_eq!(schema("summary.csv"), None);
+        // The file itself keeps its shape: still a bare array.
+        let text = std::fs::read_to_string(d.join("manifest.json")).unwrap();
+        assert!(text.contains("\"schema\": \"gnathos/validation-rows/1\""), "{text}");
+        assert!(std::fs::read_to_string(d.join("validation.json"))
+            .unwrap()
+            .starts_with('['));
+    }
 }

@@ -217,6 +217,35 @@ pub fn print_notes(notes: &[String]) {
     }
 }
 
+/// A spinner with the elapsed time on stderr while one long pipeline call runs (`compare`,
+/// `scale`, `register`), when stderr is a terminal and not `quiet`; cleared when dropped.
+pub struct Spinner(Option<indicatif::ProgressBar>);
+
+impl Spinner {
+    /// Starts the spinner with `message` (nothing when quiet or stderr is not a terminal).
+    pub fn start(message: &str, quiet: bool) -> Self {
+        if quiet || !std::io::stderr().is_terminal() {
+            return Spinner(None);
+        }
+        let bar = indicatif::ProgressBar::new_spinner();
+        bar.set_style(
+            indicatif::ProgressStyle::with_template("{spinner} {msg} {elapsed}")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_spinner()),
+        );
+        bar.set_message(message.to_string());
+        bar.enable_steady_tick(std::time::Duration::from_millis(120));
+        Spinner(Some(bar))
+    }
+}
+
+impl Drop for Spinner {
+    fn drop(&mut self) {
+        if let Some(bar) = self.0.take() {
+            bar.finish_and_clear();
+        }
+    }
+}
+
 /// [`gnathos_pipeline::Progress`] on stderr: a `[i/n] stage (t s)` line per stage when there
 /// are several stages, an indicatif bar when a stage counts steps; nothing when `quiet`.
 pub struct CliProgress {

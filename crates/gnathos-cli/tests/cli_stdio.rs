@@ -246,3 +246,114 @@ fn compare_reads_a_from_standard_input_and_writes_the_csv_to_standard_output() {
     }
     assert!(text(&out.stderr).contains("Hausdorff"), "results on stderr");
 }
+
+// Item 4: outputs (and the cheap inputs) checked before the first expensive step. Each case
+// pairs an unwritable output with an input that is broken: the output must be the error
+// reported, which shows it was checked before the input was read.
+
+#[test]
+fn outputs_are_checked_before_the_inputs_are_read() {
+    let dir = tempfile::tempdir().unwrap();
+    let broken = dir.path().join("broken.ply");
+    std::fs::write(&broken, b"ply\nformat ascii 1.0\nelement vertex 99\n").unwrap();
+    let missing = dir.path().join("no-such-folder");
+    let cases: Vec<(Vec<String>, &str)> = vec![
+        (
+            vec![
+                "compare".into(),
+                broken.display().to_string(),
+                broken.display().to_string(),
+                "--csv".into(),
+                missing.join("d.csv").display().to_string(),
+            ],
+            "--csv",
+        ),
+        (
+            vec![
+                "compare".into(),
+                broken.display().to_string(),
+                broken.display().to_string(),
+                "--colored".into(),
+                dir.path().display().to_string(),
+            ],
+            "is a folder",
+        ),
+        (
+            vec![
+                "transfer-landmarks".into(),
+                "--template-mesh".into(),
+                broken.display().to_string(),
+                "--template-landmarks".into(),
+                broken.display().to_string(),
+                "--mesh".into(),
+                broken.display().to_string(),
+                "-o".into(),
+                missing.join("x.json").display().to_string(),
+            ],
+            "--out",
+        ),
+        (
+            vec![
+                "landmark".into(),
+                broken.display().to_string(),
+                "--templates".into(),
+                dir.path().display().to_string(),
+                "-o".into(),
+                missing.join("x.json").display().to_string(),
+            ],
+            "--output",
+        ),
+        (
+            vec![
+                "geodesic".into(),
+                broken.display().to_string(),
+                "--from".into(),
+                "v:0".into(),
+                "--field".into(),
+                missing.join("f.ply").display().to_string(),
+            ],
+            "--field",
+        ),
+    ];
+    for (args, expected) in cases {
+        let out = gnathos().args(&args).output().unwrap();
+        let err = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+        assert!(
+            err.contains(expected) && !err.contains("element vertex"),
+            "{args:?}: expected the output error ({expected}), got: {err}"
+        );
+    }
+}
+
+#[test]
+fn landmark_reads_its_mesh_before_preparing_the_templates() {
+    let dir = tempfile::tempdir().unwrap();
+    // The template and the target mesh are both broken: the target's error must come first.
+    let templates = dir.path().join("templates");
+    std::fs::create_dir(&templates).unwrap();
+    std::fs::write(
+        templates.join("T.ply"),
+        b"ply\nformat ascii 1.0\nelement vertex 99\n",
+    )
+    .unwrap();
+    std::fs::write(
+        templates.join("T.json"),
+        br#"{"format": "gnathos-landmarks", "frame": "RAS", "landmarks": [{"id": "1", "position": [0, 0, 0]}]}"#,
+    )
+    .unwrap();
+    let broken = dir.path().join("broken.off");
+    std::fs::write(&broken, b"OFF\n3 1 0\n0 0 0\n").unwrap();
+    let out = gnathos()
+        .arg("landmark")
+        .arg(&broken)
+        .arg("--templates")
+        .arg(&templates)
+        .arg("-o")
+        .arg(dir.path().join("out.json"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let err = text(&out.stderr);
+    assert!(err.contains("broken.off") && !err.contains("T.ply"), "{err}");
+}

@@ -69,6 +69,15 @@ pub(crate) fn check_tolerance(tolerance: f64) -> Result<()> {
 /// Reads both meshes, compares them, writes the requested files.
 pub fn compare(options: &CompareOptions) -> Result<CompareReport> {
     check_tolerance(options.tolerance)?;
+    // Outputs before reading the meshes (seconds for millions of faces) and comparing them.
+    crate::outputs::check_output_files(&[
+        ("--colored", options.colored.as_deref()),
+        (
+            "--colored (its colour bar)",
+            options.colored.as_deref().map(colorbar_path).as_deref(),
+        ),
+        ("--csv", options.csv.as_deref()),
+    ])?;
     let a = load_mesh(&options.a, "A")?;
     let b = load_mesh(&options.b, "B")?;
     if let (Some(fa), Some(fb)) = (a.frame(), b.frame()) {

@@ -52,6 +52,7 @@ pub struct ConsensusReport {
 
 /// Averages the observations, snaps the mean to the mesh and writes it.
 pub fn run(options: &ConsensusOptions) -> Result<ConsensusReport> {
+    crate::outputs::check_output_file(Some(&options.out), "--out")?;
     let mesh = load_mesh_plain(&options.mesh)?;
     let mut obs = Vec::new();
     let mut notes = Vec::new();

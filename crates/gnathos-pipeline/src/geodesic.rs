@@ -95,6 +95,10 @@ pub fn geodesic(options: &GeodesicOptions) -> Result<GeodesicReport> {
             "--path needs --method exact (paths are traced through the exact solution)",
         ));
     }
+    crate::outputs::check_output_files(&[
+        ("--path", options.path.as_deref()),
+        ("--field", options.field.as_deref()),
+    ])?;
     let mesh = crate::inputs::load_mesh_plain(&options.mesh)?;
     let from = resolve_with(&mesh, &options.from, options.max_offset, &options.landmarks)
         .context("--from")?;

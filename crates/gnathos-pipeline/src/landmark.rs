@@ -249,6 +249,15 @@ pub fn landmark(
     options: &LandmarkJobOptions,
     progress: &dyn Progress,
 ) -> Result<LandmarkJobReport> {
+    crate::outputs::check_output_files(&[
+        ("--output", Some(&options.output)),
+        (
+            "--output (its provenance sidecar)",
+            (!crate::stdio::is_stream(&options.output))
+                .then(|| provenance_path(&options.output))
+                .as_deref(),
+        ),
+    ])?;
     let scheme = Scheme::resolve(&options.scheme, Path::new("."))?;
     let scheme_ids = scheme.ids();
     let format = match &options.format {
@@ -281,8 +290,11 @@ pub fn landmark(
     let mut templates = Vec::with_capacity(sources.len());
     let mut template_frames = Vec::with_capacity(sources.len());
     let count = sources.len() + 2;
+    // The mesh first: a bad mesh is found before the templates' features are computed.
+    progress.stage(1, count, "reading the mesh");
+    let target = load_mesh(&options.mesh, "the mesh")?;
     for (k, (source, mesh_path, landmarks_path, convert_to)) in sources.iter().enumerate() {
-        progress.stage(k + 1, count, &format!("preparing template {}", source.name));
+        progress.stage(k + 2, count, &format!("preparing template {}", source.name));
         let mesh = load_mesh(mesh_path, &format!("template mesh {}", source.name))?;
         let loaded = load_landmarks(
             landmarks_path,
@@ -314,8 +326,6 @@ pub fn landmark(
                 .map_err(|e| PipelineError::from(e).with_file(landmarks_path))?,
         );
     }
-    progress.stage(count - 1, count, "reading the mesh");
-    let target = load_mesh(&options.mesh, "the mesh")?;
     progress.stage(count, count, "registering the templates");
     let refs: Vec<&Template> = templates.iter().collect();
     let result = place_landmarks(&refs, &target, &fit_options)

@@ -41,6 +41,52 @@ pub fn prepare_output_dir(dir: &Path) -> Result<Vec<PathBuf>> {
     Ok(removed)
 }
 
+/// Checks, before any computing, that an output file can be written: its folder exists and
+/// takes new files (a probe file created and removed) and the path is not a folder. `flag`
+/// names the option in the message (`--out`). `-` (standard output) and `None` pass.
+pub fn check_output_file(path: Option<&Path>, flag: &str) -> Result<()> {
+    let Some(path) = path else {
+        return Ok(());
+    };
+    if crate::stdio::is_stream(path) {
+        return Ok(());
+    }
+    if path.is_dir() {
+        return Err(PipelineError::input(format!(
+            "{flag} {} is a folder: give a file path",
+            path.display()
+        ))
+        .with_file(path));
+    }
+    let parent = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    if !parent.is_dir() {
+        return Err(PipelineError::input(format!(
+            "{flag} {}: the folder {} does not exist (or is not a folder): create it first",
+            path.display(),
+            parent.display()
+        ))
+        .with_file(path));
+    }
+    let probe = parent.join(format!(".gnathos-probe-{}", std::process::id()));
+    std::fs::write(&probe, b"").map_err(|e| {
+        PipelineError::io(&format!("{flag}: cannot write into the folder of"), path, &e)
+    })?;
+    let _ = std::fs::remove_file(&probe);
+    Ok(())
+}
+
+/// Checks, before any computing, that every named output file can be written
+/// ([`check_output_file`]).
+pub fn check_output_files(outputs: &[(&str, Option<&Path>)]) -> Result<()> {
+    for (flag, path) in outputs {
+        check_output_file(*path, flag)?;
+    }
+    Ok(())
+}
+
 /// One file of an output folder as `manifest.json` lists it.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
 pub struct ManifestEntry {

@@ -95,6 +95,7 @@ pub fn transfer(
     options: &TransferLandmarksOptions,
     progress: &dyn Progress,
 ) -> Result<TransferReport> {
+    crate::outputs::check_output_file(Some(&options.output), "--out")?;
     let template = load_mesh(&options.template_mesh, "--template-mesh")?;
     let loaded = load_chosen(
         &options.template_landmarks,

@@ -79,6 +79,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         None,
     )?;
     let signed = !args.unsigned;
+    let spinner = crate::output::Spinner::start("comparing both ways", args.json);
     let report = compare(&CompareOptions {
         a: args.a,
         b: args.b,
@@ -87,6 +88,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         signed,
         csv: args.csv,
     })?;
+    drop(spinner);
     if args.json {
         return print_json_sorted(&report);
     }

@@ -120,6 +120,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         args.input_format.as_deref(),
         args.format.as_deref(),
     )?;
+    let spinner = crate::output::Spinner::start("registering", args.json);
     let report = register(&RegisterOptions {
         source_mesh: args.source_mesh,
         source_landmarks: args.source_landmarks,
@@ -140,6 +141,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         source_choice: args.landmark_files.choice(None),
         target_choice: args.landmark_files.choice(args.target_specimen.as_ref()),
     })?;
+    drop(spinner);
     print_notes(&report.notes);
     let result = &report.result;
     if args.json {

@@ -178,7 +178,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         target_choice: args.landmark_files.choice(args.target_specimen.as_ref()),
         allow_missing: args.allow_missing,
     };
+    let spinner = crate::output::Spinner::start("scaling", args.json);
     let report = scale(&options)?;
+    drop(spinner);
     print_notes(&report.notes);
     if args.json {
         return print_json(&report);

@@ -314,6 +314,34 @@ fn outputs_are_checked_before_the_inputs_are_read() {
             ],
             "--field",
         ),
+        (
+            vec![
+                "scale".into(),
+                broken.display().to_string(),
+                "--source-landmarks".into(),
+                broken.display().to_string(),
+                "--method".into(),
+                "unscaled".into(),
+                "-o".into(),
+                dir.path().join("ok.ply").display().to_string(),
+                "--transform".into(),
+                missing.join("t.json").display().to_string(),
+            ],
+            "--transform",
+        ),
+        (
+            vec![
+                "register".into(),
+                broken.display().to_string(),
+                "--source-landmarks".into(),
+                broken.display().to_string(),
+                "--target-landmarks".into(),
+                broken.display().to_string(),
+                "-o".into(),
+                missing.join("r.ply").display().to_string(),
+            ],
+            "--out",
+        ),
     ];
     for (args, expected) in cases {
         let out = gnathos().args(&args).output().unwrap();

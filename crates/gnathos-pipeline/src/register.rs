@@ -143,6 +143,12 @@ pub struct RegisterReport {
 /// Reads the inputs, registers, writes the outputs.
 pub fn register(options: &RegisterOptions) -> Result<RegisterReport> {
     let mut notes = Vec::new();
+    // Every output before the first input is read and anything computed.
+    crate::outputs::check_output_files(&[
+        ("--out", Some(&options.output)),
+        ("--transform", options.transform.as_deref()),
+        ("--out-landmarks", options.output_landmarks.as_deref()),
+    ])?;
     let mesh = load_mesh(&options.source_mesh, "the source mesh")?;
     let src = load_chosen(
         &options.source_landmarks,

@@ -452,6 +452,12 @@ pub struct ScaleReport {
 /// Reads the inputs, scales, writes the outputs.
 pub fn scale(options: &ScaleOptions) -> Result<ScaleReport> {
     let mut notes = Vec::new();
+    // Every output before the first input is read and anything computed.
+    crate::outputs::check_output_files(&[
+        ("--out", Some(&options.output)),
+        ("--transform", options.transform.as_deref()),
+        ("--out-landmarks", options.output_landmarks.as_deref()),
+    ])?;
     let mesh = load_mesh(&options.source_mesh, "the source mesh")?;
     let src = load_chosen(
         &options.source_landmarks,

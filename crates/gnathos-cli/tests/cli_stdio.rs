@@ -383,5 +383,8 @@ fn landmark_reads_its_mesh_before_preparing_the_templates() {
         .unwrap();
     assert_eq!(out.status.code(), Some(1));
     let err = text(&out.stderr);
-    assert!(err.contains("broken.off") && !err.contains("T.ply"), "{err}");
+    assert!(
+        err.contains("broken.off") && !err.contains("T.ply"),
+        "{err}"
+    );
 }

@@ -72,7 +72,11 @@ pub fn check_output_file(path: Option<&Path>, flag: &str) -> Result<()> {
     }
     let probe = parent.join(format!(".gnathos-probe-{}", std::process::id()));
     std::fs::write(&probe, b"").map_err(|e| {
-        PipelineError::io(&format!("{flag}: cannot write into the folder of"), path, &e)
+        PipelineError::io(
+            &format!("{flag}: cannot write into the folder of"),
+            path,
+            &e,
+        )
     })?;
     let _ = std::fs::remove_file(&probe);
     Ok(())
@@ -219,14 +223,7 @@ mod tests {
         std::fs::write(d.join("other.json"), b"[1, 2]\n").unwrap();
         std::fs::write(d.join("summary.csv"), b"a,b\n").unwrap();
         let m = write_manifest(d, "validate").unwrap();
-        let schema = |p: &str| {
-            m.files
-                .iter()
-                .find(|f| f.path == p)
-                .unwrap()
-                .schema
-                .clone()
-        };
+        let schema = |p: &str| m.files.iter().find(|f| f.path == p).unwrap().schema.clone();
         assert_eq!(
             schema("validation.json").as_deref(),
             Some("gnathos/validation-rows/1")
@@ -236,7 +233,10 @@ mod tests {
         assert_eq!(schema("summary.csv"), None);
         // The file itself keeps its shape: still a bare array.
         let text = std::fs::read_to_string(d.join("manifest.json")).unwrap();
-        assert!(text.contains("\"schema\": \"gnathos/validation-rows/1\""), "{text}");
+        assert!(
+            text.contains("\"schema\": \"gnathos/validation-rows/1\""),
+            "{text}"
+        );
         assert!(std::fs::read_to_string(d.join("validation.json"))
             .unwrap()
             .starts_with('['));

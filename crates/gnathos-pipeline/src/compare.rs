@@ -69,6 +69,15 @@ pub(crate) fn check_tolerance(tolerance: f64) -> Result<()> {
 /// Reads both meshes, compares them, writes the requested files.
 pub fn compare(options: &CompareOptions) -> Result<CompareReport> {
     check_tolerance(options.tolerance)?;
+    // Outputs before reading the meshes (seconds for millions of faces) and comparing them.
+    crate::outputs::check_output_files(&[
+        ("--colored", options.colored.as_deref()),
+        (
+            "--colored (its colour bar)",
+            options.colored.as_deref().map(colorbar_path).as_deref(),
+        ),
+        ("--csv", options.csv.as_deref()),
+    ])?;
     let a = load_mesh(&options.a, "A")?;
     let b = load_mesh(&options.b, "B")?;
     let (c, seconds) = compare_loaded(
@@ -191,6 +200,6 @@ pub fn write_csv(out: &Path, mesh: &TriMesh, values: &[f64]) -> Result<()> {
     for (i, (p, d)) in mesh.positions().iter().zip(values).enumerate() {
         let _ = writeln!(s, "{i},{},{},{},{d}", p.x, p.y, p.z);
     }
-    gnathos_io::write_atomic(out, s.as_bytes())?;
+    crate::stdio::write_bytes(out, s.as_bytes())?;
     Ok(())
 }

@@ -248,6 +248,12 @@ pub fn register_loaded(inputs: &RegisterInputs<'_>) -> Result<RegisterOutcome> {
 /// Reads the inputs, registers, writes the outputs.
 pub fn register(options: &RegisterOptions) -> Result<RegisterReport> {
     let mut notes = Vec::new();
+    // Every output before the first input is read and anything computed.
+    crate::outputs::check_output_files(&[
+        ("--out", Some(&options.output)),
+        ("--transform", options.transform.as_deref()),
+        ("--out-landmarks", options.output_landmarks.as_deref()),
+    ])?;
     let mesh = load_mesh(&options.source_mesh, "the source mesh")?;
     let src = load_chosen(
         &options.source_landmarks,
@@ -280,14 +286,14 @@ pub fn register(options: &RegisterOptions) -> Result<RegisterReport> {
         icp_iterations: options.icp_iterations,
     })?;
     notes.extend(outcome.notes);
-    gnathos_io::write_mesh(
+    crate::stdio::write_mesh(
         &options.output,
         &outcome.moved,
         &gnathos_io::WriteOptions::default(),
     )?;
     if let Some(t) = &options.transform {
         let text = outcome.result.transform.to_json_string();
-        gnathos_io::write_atomic(t, text.as_bytes())?;
+        crate::stdio::write_bytes(t, text.as_bytes())?;
     }
     if let Some(p) = &options.output_landmarks {
         write_landmark_set(p, &outcome.moved_landmarks)?;

@@ -628,6 +628,12 @@ pub fn scale_loaded(inputs: &ScaleInputs<'_>) -> Result<ScaleOutcome> {
 /// Reads the inputs, scales, writes the outputs.
 pub fn scale(options: &ScaleOptions) -> Result<ScaleReport> {
     let mut notes = Vec::new();
+    // Every output before the first input is read and anything computed.
+    crate::outputs::check_output_files(&[
+        ("--out", Some(&options.output)),
+        ("--transform", options.transform.as_deref()),
+        ("--out-landmarks", options.output_landmarks.as_deref()),
+    ])?;
     let mesh = load_mesh(&options.source_mesh, "the source mesh")?;
     let src = load_chosen(
         &options.source_landmarks,
@@ -669,14 +675,14 @@ pub fn scale(options: &ScaleOptions) -> Result<ScaleReport> {
     })?;
     notes.extend(outcome.notes);
     let scaled = &outcome.scaled;
-    gnathos_io::write_mesh(
+    crate::stdio::write_mesh(
         &options.output,
         &scaled.mesh,
         &gnathos_io::WriteOptions::default(),
     )?;
     if let Some(t) = &options.transform {
         let text = scaled.warp.to_json_string();
-        gnathos_io::write_atomic(t, text.as_bytes())?;
+        crate::stdio::write_bytes(t, text.as_bytes())?;
     }
     if let Some(p) = &options.output_landmarks {
         write_landmark_set(p, &scaled.landmarks)?;

@@ -292,6 +292,7 @@ fn an_outlier_template_is_outvoted_and_flagged() {
         template: name.into(),
         similarity: Transform::identity(),
         scale: 1.0,
+        chosen_hypothesis: 0,
         ransac_fitness: 1.0,
         matches: 0,
         similarity_rms: rms,

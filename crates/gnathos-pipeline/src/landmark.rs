@@ -30,6 +30,85 @@ use crate::error::{Context, OrInput, PipelineError, Result};
 use crate::inputs::{load_landmarks, load_mesh, shown, LoadOptions, SetChoice};
 use crate::progress::Progress;
 
+/// Where and how a landmark job writes its result (shared by `gnathos landmark` and
+/// `gnathos transfer-landmarks`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LandmarkOutput {
+    /// Output landmark file; `OUT.provenance.json` is written beside it.
+    pub output: PathBuf,
+    /// Output format name (None: from the extension).
+    pub format: Option<String>,
+    /// Name of the landmark set in the output (None: the mesh's file stem).
+    pub name: Option<String>,
+    /// Label the output with this frame (RAS or LPS) without changing coordinates.
+    pub declare_frame: Option<String>,
+}
+
+impl LandmarkOutput {
+    /// The output format: `--format`, else from the extension.
+    pub fn landmark_format(&self) -> Result<LandmarkFormat> {
+        match &self.format {
+            Some(name) => LandmarkFormat::from_name(name)
+                .or_input(|| format!("--format {name}: unknown landmark format")),
+            None => LandmarkFormat::from_path(&self.output).or_input(|| {
+                format!(
+                    "{}: cannot tell the landmark format from the extension; give --format",
+                    self.output.display()
+                )
+            }),
+        }
+    }
+
+    /// The frame of `--declare-frame`, parsed.
+    pub fn declared_frame(&self) -> Result<Option<Frame>> {
+        match &self.declare_frame {
+            Some(f) => Ok(Some(f.parse::<Frame>().map_err(|e| {
+                PipelineError::input(format!("--declare-frame {f}: {e}"))
+            })?)),
+            None => Ok(None),
+        }
+    }
+
+    /// Checks, before anything is read or computed, that the output and its provenance
+    /// sidecar can be written (`flag` names the output option in errors).
+    pub fn check(&self, flag: &str) -> Result<()> {
+        let sidecar =
+            (!crate::stdio::is_stream(&self.output)).then(|| provenance_path(&self.output));
+        crate::outputs::check_output_files(&[
+            (flag, Some(&self.output)),
+            (
+                &format!("{flag} (its provenance sidecar)"),
+                sidecar.as_deref(),
+            ),
+        ])
+    }
+
+    /// Writes `set` (named `--name`, else after `mesh`'s file stem) in `format`, then the
+    /// provenance record beside it ([`provenance_path`]); both atomically. With the output `-`
+    /// (standard output) there is no file to put the sidecar beside: it is not written.
+    pub fn write(
+        &self,
+        mesh: &Path,
+        set: LandmarkSet,
+        format: LandmarkFormat,
+        provenance: &serde_json::Value,
+    ) -> Result<PathBuf> {
+        let name = self
+            .name
+            .clone()
+            .or_else(|| mesh.file_stem().map(|s| s.to_string_lossy().into_owned()));
+        write_landmarks(&self.output, &[NamedLandmarkSet::new(name, set)], format)
+            .with_context(|| format!("writing {}", self.output.display()))?;
+        let sidecar = provenance_path(&self.output);
+        let mut text = serde_json::to_string_pretty(provenance)?;
+        text.push('\n');
+        if !crate::stdio::is_stream(&self.output) {
+            gnathos_io::write_atomic(&sidecar, text.as_bytes())?;
+        }
+        Ok(sidecar)
+    }
+}
+
 /// What `gnathos landmark` does.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LandmarkJobOptions {
@@ -37,16 +116,10 @@ pub struct LandmarkJobOptions {
     pub mesh: PathBuf,
     /// A folder of templates or a study manifest (module docs).
     pub templates: PathBuf,
-    /// Output landmark file.
-    pub output: PathBuf,
-    /// Output format name (None: from the extension).
-    pub format: Option<String>,
+    /// Output file, format, set name, declared frame.
+    pub out: LandmarkOutput,
     /// Scheme (`paper31` or a scheme TOML): the output holds its ids, in its order.
     pub scheme: String,
-    /// Name of the landmark set in the output (None: the mesh's file stem).
-    pub name: Option<String>,
-    /// Label the output with this frame (RAS or LPS) without changing coordinates.
-    pub declare_frame: Option<String>,
     /// Flag a landmark whose spread between templates exceeds this, mm.
     pub spread_warning: f64,
     /// Seed of the RANSAC draws (same seed, same output).
@@ -249,34 +322,11 @@ pub fn landmark(
     options: &LandmarkJobOptions,
     progress: &dyn Progress,
 ) -> Result<LandmarkJobReport> {
-    crate::outputs::check_output_files(&[
-        ("--output", Some(&options.output)),
-        (
-            "--output (its provenance sidecar)",
-            (!crate::stdio::is_stream(&options.output))
-                .then(|| provenance_path(&options.output))
-                .as_deref(),
-        ),
-    ])?;
+    options.out.check("--output")?;
     let scheme = Scheme::resolve(&options.scheme, Path::new("."))?;
     let scheme_ids = scheme.ids();
-    let format = match &options.format {
-        Some(name) => LandmarkFormat::from_name(name)
-            .or_input(|| format!("--format {name}: unknown landmark format"))?,
-        None => LandmarkFormat::from_path(&options.output).or_input(|| {
-            format!(
-                "{}: cannot tell the landmark format from the extension; give --format",
-                options.output.display()
-            )
-        })?,
-    };
-    let declared = match &options.declare_frame {
-        Some(f) => Some(
-            f.parse::<Frame>()
-                .map_err(|e| PipelineError::input(format!("--declare-frame {f}: {e}")))?,
-        ),
-        None => None,
-    };
+    let format = options.out.landmark_format()?;
+    let declared = options.out.declared_frame()?;
     let mut fit_options = LandmarkOptions {
         spread_warning: options.spread_warning,
         ..LandmarkOptions::default()
@@ -419,17 +469,10 @@ pub fn landmark(
         None
     };
 
-    let name = options.name.clone().or_else(|| {
-        options
-            .mesh
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-    });
-    let sidecar = provenance_path(&options.output);
     let mut provenance = result.provenance(&fit_options);
     if let Some(obj) = provenance.as_object_mut() {
         obj.insert("mesh".into(), shown(&options.mesh).into());
-        obj.insert("output".into(), shown(&options.output).into());
+        obj.insert("output".into(), shown(&options.out.output).into());
         obj.insert("scheme".into(), scheme.name.clone().into());
         obj.insert(
             "template_sources".into(),
@@ -438,14 +481,7 @@ pub fn landmark(
         obj.insert("seed".into(), fit_options.ransac.seed.into());
         obj.insert("warnings".into(), serde_json::to_value(&warnings)?);
     }
-    write_landmarks(&options.output, &[NamedLandmarkSet::new(name, set)], format)
-        .with_context(|| format!("writing {}", options.output.display()))?;
-    let mut text = serde_json::to_string_pretty(&provenance)?;
-    text.push('\n');
-    // Landmarks on standard output: no file to put the sidecar beside.
-    if !crate::stdio::is_stream(&options.output) {
-        gnathos_io::write_atomic(&sidecar, text.as_bytes())?;
-    }
+    let sidecar = options.out.write(&options.mesh, set, format, &provenance)?;
 
     let spreads: Vec<f64> = placed
         .iter()
@@ -454,7 +490,7 @@ pub fn landmark(
         .collect();
     Ok(LandmarkJobReport {
         mesh: shown(&options.mesh),
-        output: shown(&options.output),
+        output: shown(&options.out.output),
         provenance: shown(&sidecar),
         scheme: scheme.name.clone(),
         template_sources: sources.into_iter().map(|s| s.0).collect(),

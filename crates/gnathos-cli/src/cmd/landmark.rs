@@ -5,9 +5,47 @@
 
 use std::path::PathBuf;
 
-use gnathos_pipeline::landmark::{landmark, LandmarkJobOptions};
+use gnathos_pipeline::landmark::{landmark, LandmarkJobOptions, LandmarkOutput};
 
 use crate::output::{print_json, print_notes, CliProgress};
+
+/// Output arguments shared by `gnathos landmark` and `gnathos transfer-landmarks`.
+#[derive(clap::Args)]
+pub struct OutputArgs {
+    /// Output landmark file; the format follows the extension unless --format is given.
+    /// OUT.provenance.json (method, templates, options, registration) is written beside it
+    /// (`-`: standard output, with --format; no provenance sidecar then, the results go to
+    /// stderr).
+    #[arg(
+        short = 'o',
+        long = "output",
+        visible_alias = "out",
+        value_name = "OUT"
+    )]
+    pub output: PathBuf,
+    /// Output format name (json, csv-long, csv-wide, mrk-json, fcsv, pts, morphologika, tps).
+    #[arg(long, value_name = "FMT")]
+    pub format: Option<String>,
+    /// Name of the landmark set in the output (default: the mesh's file stem).
+    #[arg(long, value_name = "NAME")]
+    pub name: Option<String>,
+    /// Label the output with this frame (RAS or LPS) without changing coordinates: needed by
+    /// formats that must declare one (mrk-json) and by study manifests; the mesh's own frame
+    /// is used as is, so only declare it when you accept that.
+    #[arg(long, value_name = "FRAME")]
+    pub declare_frame: Option<String>,
+}
+
+impl From<OutputArgs> for LandmarkOutput {
+    fn from(a: OutputArgs) -> Self {
+        LandmarkOutput {
+            output: a.output,
+            format: a.format,
+            name: a.name,
+            declare_frame: a.declare_frame,
+        }
+    }
+}
 
 /// Arguments of `gnathos landmark`.
 #[derive(clap::Args)]
@@ -28,25 +66,14 @@ pub struct Args {
     /// Folder of templates or a study manifest (see below).
     #[arg(long, value_name = "DIR|MANIFEST")]
     pub templates: PathBuf,
-    /// Output landmark file; the format follows the extension unless --format is given (`-`:
-    /// standard output, with --format; no provenance sidecar then, the results go to stderr).
-    #[arg(short = 'o', long = "output", value_name = "OUT")]
-    pub output: PathBuf,
+    #[command(flatten)]
+    pub out: OutputArgs,
     /// Landmark scheme: `paper31` or a scheme TOML file; the output holds its ids in order.
     #[arg(long, value_name = "SCHEME", default_value = "paper31")]
     pub scheme: String,
-    /// Output format name (json, csv-long, csv-wide, mrk-json, fcsv, pts, morphologika, tps).
-    #[arg(long, value_name = "FMT")]
-    pub format: Option<String>,
     /// Format of MESH given as `-` (standard input): stl, ply, obj, off or glb.
     #[arg(long, value_name = "FORMAT")]
     pub input_format: Option<String>,
-    /// Name of the landmark set in the output (default: the mesh's file stem).
-    #[arg(long, value_name = "NAME")]
-    pub name: Option<String>,
-    /// Label the output with this frame (RAS or LPS) without changing coordinates.
-    #[arg(long, value_name = "FRAME")]
-    pub declare_frame: Option<String>,
     /// Flag landmarks whose spread between templates exceeds this, mm.
     #[arg(long, value_name = "MM", default_value_t = 3.0)]
     pub spread_warning: f64,
@@ -62,19 +89,16 @@ pub struct Args {
 pub fn run(args: Args) -> anyhow::Result<()> {
     crate::output::streams(
         &[("MESH", Some(&args.mesh))],
-        &[("--output", Some(&args.output))],
+        &[("--output", Some(&args.out.output))],
         args.input_format.as_deref(),
-        args.format.as_deref(),
+        args.out.format.as_deref(),
     )?;
     let report = landmark(
         &LandmarkJobOptions {
             mesh: args.mesh,
             templates: args.templates,
-            output: args.output,
-            format: args.format,
+            out: args.out.into(),
             scheme: args.scheme,
-            name: args.name,
-            declare_frame: args.declare_frame,
             spread_warning: args.spread_warning,
             seed: args.seed,
         },

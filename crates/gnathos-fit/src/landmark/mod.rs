@@ -121,6 +121,11 @@ pub struct LandmarkOptions {
     pub spread_warning: f64,
     /// Leave out a template whose deformed surface RMS exceeds this × the median (default 2.5).
     pub reject_factor: f64,
+    /// Do not deform (nor refine) a template when every vertex of it, mapped by the similarity,
+    /// lies within this fraction of the target's sample spacing of the target surface (default
+    /// 0.05): the surfaces already coincide, and CPD between two samplings of one surface would
+    /// only slide points along it.
+    pub coincide_fraction: f64,
 }
 
 impl Default for LandmarkOptions {
@@ -141,6 +146,7 @@ impl Default for LandmarkOptions {
             refine: Some(RefineOptions::default()),
             spread_warning: 3.0,
             reject_factor: 2.5,
+            coincide_fraction: 0.05,
         }
     }
 }
@@ -184,6 +190,12 @@ impl LandmarkOptions {
         }
         if let Some(r) = &self.refine {
             r.validate().map_err(LandmarkError::Options)?;
+        }
+        if !(0.0..1.0).contains(&self.coincide_fraction) {
+            return bad(format!(
+                "coincide_fraction must be in [0, 1), got {}",
+                self.coincide_fraction
+            ));
         }
         if self.reject_factor.is_nan() || self.reject_factor <= 1.0 {
             return bad(format!(
@@ -273,7 +285,7 @@ pub struct Template {
     pub surface: PreparedSurface,
     /// Low-rank CPD kernels over the samples followed by the placed landmarks, one per CPD stage.
     pub kernels: Vec<LowRankKernel>,
-    /// Ids and positions of the placed landmarks (the passive rows of the kernels).
+    /// Ids and positions of the placed landmarks, sorted by id (the passive rows of the kernels).
     pub placed: Vec<(String, Point3<f64>)>,
     /// Smoothed surface normal of the template at each placed landmark (same order).
     pub placed_normals: Vec<Vector3<f64>>,
@@ -293,11 +305,15 @@ impl Template {
             return Err(LandmarkError::NoLandmarks { template: name });
         }
         let surface = PreparedSurface::new(&mesh, options, &name)?;
-        let placed: Vec<(String, Point3<f64>)> = landmarks
+        // Sorted by id: the kernel's random start matrix is drawn row by row, so the order of
+        // the passive rows would otherwise change the result (the same landmarks read from a
+        // file in another order must give the same placement).
+        let mut placed: Vec<(String, Point3<f64>)> = landmarks
             .landmarks
             .iter()
             .filter_map(|l| l.position.map(|p| (l.id.clone(), p)))
             .collect();
+        placed.sort_by(|a, b| a.0.cmp(&b.0));
         let rows: Vec<Point3<f64>> = surface
             .cloud
             .points
@@ -410,6 +426,8 @@ pub struct TemplateFit {
     pub similarity: Transform,
     /// Its scale.
     pub scale: f64,
+    /// Index of the chosen RANSAC hypothesis (lowest RMS after the short ICP run).
+    pub chosen_hypothesis: usize,
     /// Fitness of the chosen RANSAC hypothesis (fraction of samples with a target sample near).
     pub ransac_fitness: f64,
     /// Feature matches used by RANSAC.
@@ -539,10 +557,23 @@ pub fn fit_template(
         .chain(template.placed.iter().map(|(_, p)| p))
         .map(|p| similarity.apply_point(p))
         .collect();
+    // Surfaces that already coincide are not deformed (see `coincide_fraction`): every template
+    // vertex, mapped, within the tolerance of the target surface (a maximum, not a trimmed RMS,
+    // so a local difference such as a bent coronoid still gets deformed; vertices, not the
+    // voxel-averaged samples, which lie slightly off their own surface).
+    let tolerance = options.coincide_fraction * target.cloud.voxel;
+    let coincide = refined.rms < tolerance
+        && template.mesh.positions().par_iter().all(|p| {
+            target_mesh
+                .bvh()
+                .closest_point(&similarity.apply_point(p))
+                .is_some_and(|c| c.distance < tolerance)
+        });
     let stages: Vec<&CpdOptions> = options
         .cpd
         .iter()
         .chain(options.cpd.as_ref().and(options.cpd_refine.as_ref()))
+        .filter(|_| !coincide)
         .collect();
     let mut current = mapped.clone();
     let (mut cpd_sigma, mut cpd_iterations) = (0.0, 0);
@@ -593,7 +624,7 @@ pub fn fit_template(
             });
         };
         let position = match (&options.refine, template.placed_normals[row]) {
-            (Some(r), n) if n.norm_squared() > 0.0 => {
+            (Some(r), n) if n.norm_squared() > 0.0 && !coincide => {
                 ts.cloud
                     .within(at, r.frame_radius * ts.rms_radius, &mut near);
                 let from: Vec<Point3<f64>> = near.iter().map(|&i| ts.cloud.points[i]).collect();
@@ -625,6 +656,7 @@ pub fn fit_template(
     Ok(TemplateFit {
         template: template.name.clone(),
         scale,
+        chosen_hypothesis: best,
         ransac_fitness: hypotheses[best].fitness,
         matches: matches.len(),
         similarity_rms: refined.rms,
@@ -662,7 +694,8 @@ pub struct CombinedLandmark {
 /// The result of [`place_landmarks`].
 #[derive(Debug, Clone)]
 pub struct AutoLandmarks {
-    /// The landmarks on the target (ids in template order; frame unset; the templates' units).
+    /// The landmarks on the target (ids sorted, as the templates' `placed`; frame unset; the
+    /// templates' units).
     pub landmarks: LandmarkSet,
     /// Per landmark: position, spread, warning.
     pub combined: Vec<CombinedLandmark>,

@@ -53,6 +53,46 @@ pub fn path(
     field.path_to(to)
 }
 
+/// The exact shortest paths from `from` to each of `to`, from **one** propagation stopped
+/// once every valid target is settled (cheaper than one [`path`] per target when the
+/// targets share the source). Each entry is that target's path, or why there is none (an
+/// invalid point, another connected component); the same paths as [`path`] up to rounding.
+pub fn paths_from(
+    solver: &ExactSolver<'_>,
+    from: &SurfacePoint,
+    to: &[SurfacePoint],
+) -> Vec<Result<GeodesicPath, GeodesicError>> {
+    let mesh = solver.mesh();
+    let check = |t: &SurfacePoint| -> Result<(), GeodesicError> {
+        crate::error::check_point(mesh, from)?;
+        crate::error::check_point(mesh, t)?;
+        crate::error::check_same_component(mesh, &[*from, *t])
+    };
+    let checks: Vec<Result<(), GeodesicError>> = to.iter().map(check).collect();
+    let valid: Vec<SurfacePoint> = to
+        .iter()
+        .zip(&checks)
+        .filter(|(_, c)| c.is_ok())
+        .map(|(t, _)| *t)
+        .collect();
+    let field = if valid.is_empty() {
+        None
+    } else {
+        Some(solver.field_until_all(from, &valid))
+    };
+    to.iter()
+        .zip(checks)
+        .map(|(t, c)| {
+            c?;
+            match &field {
+                Some(Ok(f)) => f.path_to(t),
+                Some(Err(e)) => Err(e.clone()),
+                None => unreachable!("a valid target makes a field"),
+            }
+        })
+        .collect()
+}
+
 /// Convenience: builds a solver for `mesh` and returns the path.
 pub fn path_on(
     mesh: &TriMesh,

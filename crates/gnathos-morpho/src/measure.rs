@@ -159,18 +159,160 @@ pub enum MeasureError {
     },
 }
 
-/// Measures every scheme pair (and the reference pair) on both sides of one specimen.
-///
-/// Landmarks are snapped first (`snap` options); `reference_pair` overrides the scheme's.
-pub fn measure_pairs(
+/// One marking's pairs, snapped and indexed, before any length is computed: the first half
+/// of [`measure_pairs`]. A caller measuring several markings of one mesh may compute the
+/// geodesic lengths of all their [`PairPlan::wanted`] pairs in one
+/// [`gnathos_geodesic::pair_distances`] call and hand each plan its share
+/// ([`PairPlan::finish`]).
+#[derive(Debug, Clone)]
+pub struct PairPlan {
+    reference: [String; 2],
+    all_pairs: Vec<[String; 2]>,
+    report: SnapReport,
+    ids: Vec<String>,
+    points: Vec<SurfacePoint>,
+    positions: Vec<Point3<f64>>,
+    wanted: Vec<(usize, usize)>,
+}
+
+impl PairPlan {
+    /// The snapped landmarks.
+    pub fn report(&self) -> &SnapReport {
+        &self.report
+    }
+
+    /// The snapped landmarks, by value.
+    pub fn into_report(self) -> SnapReport {
+        self.report
+    }
+
+    /// The snapped surface points the pairs index (each landmark once).
+    pub fn points(&self) -> &[SurfacePoint] {
+        &self.points
+    }
+
+    /// The distinct (unordered) pairs of [`PairPlan::points`] whose lengths are needed.
+    pub fn wanted(&self) -> &[(usize, usize)] {
+        &self.wanted
+    }
+
+    /// The measurements, given `geo[k]`, the geodesic length of `wanted()[k]` (`None` when
+    /// the method is not geodesic or no pair is wanted).
+    pub fn finish(
+        &self,
+        set: &LandmarkSet,
+        scheme: &Scheme,
+        method: DistanceMethod,
+        geo: Option<&[f64]>,
+    ) -> SpecimenMeasurements {
+        let PairPlan {
+            reference,
+            all_pairs,
+            report,
+            ids,
+            positions,
+            wanted,
+            ..
+        } = self;
+        let index = |id: &str| ids.iter().position(|x| x == id);
+        let lengths = |full: &[String; 2]| -> (Option<f64>, Option<f64>) {
+            match (index(&full[0]), index(&full[1])) {
+                (Some(a), Some(b)) => {
+                    let e = (positions[a] - positions[b]).norm();
+                    let g = geo.map(|d| {
+                        if a == b {
+                            0.0
+                        } else {
+                            let k = wanted
+                                .iter()
+                                .position(|&w| w == (a, b) || w == (b, a))
+                                .expect("every scheme pair was solved");
+                            d[k]
+                        }
+                    });
+                    (g, Some(e))
+                }
+                _ => (None, None),
+            }
+        };
+        let mut out = SpecimenMeasurements {
+            method,
+            reference_pair: reference.clone(),
+            reference_length: [None, None],
+            pairs: Vec::new(),
+        };
+        for (k, side) in Side::BOTH.into_iter().enumerate() {
+            let Some(ref_ids) = scheme.pair_ids(reference, side) else {
+                continue;
+            };
+            let (g, e) = lengths(&ref_ids);
+            let r = if method.geodesic().is_some() { g } else { e };
+            let unplaced = |full: &[String; 2]| -> Option<String> {
+                let why: Vec<String> = full
+                    .iter()
+                    .filter(|id| report.get(id).is_none())
+                    .map(|id| why_missing(set, id))
+                    .collect();
+                (!why.is_empty()).then(|| why.join("; "))
+            };
+            let reference_reason = unplaced(&ref_ids);
+            out.reference_length[k] = r;
+            for p in all_pairs {
+                let Some(full) = scheme.pair_ids(p, side) else {
+                    continue;
+                };
+                let (g, e) = lengths(&full);
+                let length = if method.geodesic().is_some() { g } else { e };
+                let local_ratio = match (length, r) {
+                    (Some(l), Some(r)) if r > 0.0 => Some(l / r),
+                    _ => None,
+                };
+                let (status, reason) = match (length, unplaced(&full)) {
+                    (None, why) => (
+                        PairStatus::NotMeasured,
+                        Some(why.unwrap_or_else(|| "no length could be computed".into())),
+                    ),
+                    (Some(_), _) if local_ratio.is_some() => (PairStatus::Measured, None),
+                    (Some(_), _) => (
+                        PairStatus::Measured,
+                        Some(format!(
+                            "local ratio not computed: reference pair ({}, {}) {}",
+                            ref_ids[0],
+                            ref_ids[1],
+                            match &reference_reason {
+                                Some(w) => format!("not measured: {w}"),
+                                None => "has zero length".into(),
+                            }
+                        )),
+                    ),
+                };
+                out.pairs.push(PairMeasurement {
+                    pair: p.clone(),
+                    side,
+                    ids: full,
+                    length,
+                    geodesic: g,
+                    euclidean: e,
+                    local_ratio,
+                    status,
+                    reason,
+                });
+            }
+        }
+        out
+    }
+}
+
+/// Snaps `set` and lists the pairs [`measure_pairs`] measures (the scheme's pairs and the
+/// reference pair, both sides); `reference_pair` overrides the scheme's.
+pub fn plan_pairs(
     mesh: &TriMesh,
     set: &LandmarkSet,
     scheme: &Scheme,
     reference_pair: Option<&[String; 2]>,
-    method: DistanceMethod,
     snap: &SnapOptions,
     context: &str,
-) -> Result<(SpecimenMeasurements, SnapReport), MeasureError> {
+) -> Result<PairPlan, MeasureError> {
     let reference = reference_pair.unwrap_or(&scheme.reference_pair).clone();
     if scheme.pair_ids(&reference, Side::Left).is_none() {
         return Err(MeasureError::BadReference {
@@ -205,7 +347,7 @@ pub fn measure_pairs(
         .filter_map(|i| report.get(i).map(|l| Point3::from(l.position)))
         .collect();
     let index = |id: &str| ids.iter().position(|x| x == id);
-    // Only the pairs the scheme asks for are solved (grouped by shared endpoint, early exit).
+    // Only the pairs the scheme asks for are solved.
     let mut wanted: Vec<(usize, usize)> = Vec::new();
     for side in Side::BOTH {
         for p in &all_pairs {
@@ -218,101 +360,44 @@ pub fn measure_pairs(
             }
         }
     }
+    Ok(PairPlan {
+        reference,
+        all_pairs,
+        report,
+        ids,
+        points,
+        positions,
+        wanted,
+    })
+}
+
+/// Measures every scheme pair (and the reference pair) on both sides of one specimen.
+///
+/// Landmarks are snapped first (`snap` options); `reference_pair` overrides the scheme's.
+/// [`plan_pairs`], [`gnathos_geodesic::pair_distances`] over the wanted pairs, then
+/// [`PairPlan::finish`].
+pub fn measure_pairs(
+    mesh: &TriMesh,
+    set: &LandmarkSet,
+    scheme: &Scheme,
+    reference_pair: Option<&[String; 2]>,
+    method: DistanceMethod,
+    snap: &SnapOptions,
+    context: &str,
+) -> Result<(SpecimenMeasurements, SnapReport), MeasureError> {
+    let plan = plan_pairs(mesh, set, scheme, reference_pair, snap, context)?;
     let geo: Option<Vec<f64>> = match method.geodesic() {
-        Some(m) if !wanted.is_empty() => Some(
-            gnathos_geodesic::pair_distances(mesh, &points, &wanted, m).map_err(|source| {
-                MeasureError::Geodesic {
+        Some(m) if !plan.wanted.is_empty() => Some(
+            gnathos_geodesic::pair_distances(mesh, &plan.points, &plan.wanted, m).map_err(
+                |source| MeasureError::Geodesic {
                     context: context.into(),
                     method: m.as_str(),
                     source,
-                }
-            })?,
+                },
+            )?,
         ),
         _ => None,
     };
-    let lengths = |full: &[String; 2]| -> (Option<f64>, Option<f64>) {
-        match (index(&full[0]), index(&full[1])) {
-            (Some(a), Some(b)) => {
-                let e = (positions[a] - positions[b]).norm();
-                let g = geo.as_ref().map(|d| {
-                    if a == b {
-                        0.0
-                    } else {
-                        let k = wanted
-                            .iter()
-                            .position(|&w| w == (a, b) || w == (b, a))
-                            .expect("every scheme pair was solved");
-                        d[k]
-                    }
-                });
-                (g, Some(e))
-            }
-            _ => (None, None),
-        }
-    };
-    let mut out = SpecimenMeasurements {
-        method,
-        reference_pair: reference.clone(),
-        reference_length: [None, None],
-        pairs: Vec::new(),
-    };
-    for (k, side) in Side::BOTH.into_iter().enumerate() {
-        let Some(ref_ids) = scheme.pair_ids(&reference, side) else {
-            continue;
-        };
-        let (g, e) = lengths(&ref_ids);
-        let r = if method.geodesic().is_some() { g } else { e };
-        let unplaced = |full: &[String; 2]| -> Option<String> {
-            let why: Vec<String> = full
-                .iter()
-                .filter(|id| report.get(id).is_none())
-                .map(|id| why_missing(set, id))
-                .collect();
-            (!why.is_empty()).then(|| why.join("; "))
-        };
-        let reference_reason = unplaced(&ref_ids);
-        out.reference_length[k] = r;
-        for p in &all_pairs {
-            let Some(full) = scheme.pair_ids(p, side) else {
-                continue;
-            };
-            let (g, e) = lengths(&full);
-            let length = if method.geodesic().is_some() { g } else { e };
-            let local_ratio = match (length, r) {
-                (Some(l), Some(r)) if r > 0.0 => Some(l / r),
-                _ => None,
-            };
-            let (status, reason) = match (length, unplaced(&full)) {
-                (None, why) => (
-                    PairStatus::NotMeasured,
-                    Some(why.unwrap_or_else(|| "no length could be computed".into())),
-                ),
-                (Some(_), _) if local_ratio.is_some() => (PairStatus::Measured, None),
-                (Some(_), _) => (
-                    PairStatus::Measured,
-                    Some(format!(
-                        "local ratio not computed: reference pair ({}, {}) {}",
-                        ref_ids[0],
-                        ref_ids[1],
-                        match &reference_reason {
-                            Some(w) => format!("not measured: {w}"),
-                            None => "has zero length".into(),
-                        }
-                    )),
-                ),
-            };
-            out.pairs.push(PairMeasurement {
-                pair: p.clone(),
-                side,
-                ids: full,
-                length,
-                geodesic: g,
-                euclidean: e,
-                local_ratio,
-                status,
-                reason,
-            });
-        }
-    }
-    Ok((out, report))
+    let out = plan.finish(set, scheme, method, geo.as_deref());
+    Ok((out, plan.report))
 }

@@ -13,7 +13,7 @@ use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
 use gnathos_io::landmarks::read_landmarks;
-use gnathos_mesh::{Frame, LandmarkSet, TriMesh, Units};
+use gnathos_mesh::{Frame, LandmarkSet, SurfacePoint, TriMesh, Units};
 use serde::{Deserialize, Serialize};
 
 use crate::measure::{measure_pairs, DistanceMethod, MeasureError, SpecimenMeasurements};
@@ -24,7 +24,7 @@ use crate::ratios::{
 };
 use crate::scheme::{Scheme, SchemeError};
 use crate::sides::{check_sides, SideCheck, SideCheckOptions};
-use crate::snap::{SnapError, SnapOptions};
+use crate::snap::{SnapError, SnapOptions, SnapReport};
 
 /// The manifest as written (`study.toml`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -567,7 +567,6 @@ pub fn measure_specimen(
 ) -> Result<SpecimenStudy, StudyError> {
     let c = &study.checked;
     let scheme = &c.scheme;
-    let reference = &plan.reference_pair;
     let (Some(entry), Some(obs)) = (c.manifest.specimens.get(index), study.specimens.get(index))
     else {
         return Err(StudyError::Invalid {
@@ -595,24 +594,22 @@ pub fn measure_specimen(
         &options.snap,
         &format!("specimen {} consensus", entry.id),
     )?;
-    let mut checks = Vec::new();
-    let mut local = Vec::new();
-    let markings = obs
+    let markings: Vec<(&str, u32, &LandmarkSet)> = obs
         .observations
         .iter()
         .map(|o| (o.observer.as_str(), o.session, &o.set))
-        .chain(std::iter::once((CONSENSUS, 0, &cons)));
-    for (observer, session, set) in markings {
+        .chain(std::iter::once((CONSENSUS, 0, &cons)))
+        .collect();
+    let measured = match measure_batched(&mesh, &markings, &cons, scheme, plan, options, &entry.id)
+    {
+        Some(m) => m,
+        // Other methods, or a failure: one marking at a time (the failure's own error).
+        None => measure_one_by_one(&mesh, &markings, &cons, scheme, plan, options, &entry.id)?,
+    };
+    let mut checks = Vec::new();
+    let mut local = Vec::new();
+    for (&(observer, session, set), (m, report)) in markings.iter().zip(&measured.markings) {
         let ctx = format!("specimen {} {observer} s{session}", entry.id);
-        let (m, report) = measure_pairs(
-            &mesh,
-            set,
-            scheme,
-            Some(reference),
-            options.method,
-            &options.snap,
-            &ctx,
-        )?;
         let sides = check_sides(set, scheme, Some(&mesh), &options.sides, &ctx).ok();
         checks.push(MarkingCheck {
             specimen: entry.id.clone(),
@@ -622,13 +619,183 @@ pub fn measure_specimen(
             snap_warnings: report.warnings.clone(),
             sides,
         });
-        local.extend(records_of(&entry.id, observer, session, &m));
+        local.extend(records_of(&entry.id, observer, session, m));
     }
-    let (euclidean_form, geodesic_form) = specimen_forms(&mesh, &cons, plan, options);
+    let (euclidean_form, geodesic_form) = (measured.euclidean_form, measured.geodesic_form);
     Ok(SpecimenStudy {
         specimen: entry.id.clone(),
         checks,
         local_ratios: local,
+        euclidean_form,
+        geodesic_form,
+    })
+}
+
+/// One specimen's markings measured (manifest order, then the consensus) and its forms.
+struct Measured {
+    markings: Vec<(SpecimenMeasurements, SnapReport)>,
+    euclidean_form: Option<FormRows>,
+    geodesic_form: Option<FormRows>,
+}
+
+/// Each marking's pairs by [`measure_pairs`], then the forms by [`specimen_forms`]: one
+/// geodesic computation per marking and one per form.
+fn measure_one_by_one(
+    mesh: &TriMesh,
+    markings: &[(&str, u32, &LandmarkSet)],
+    cons: &LandmarkSet,
+    scheme: &Scheme,
+    plan: &StudyPlan,
+    options: &StudyOptions,
+    specimen: &str,
+) -> Result<Measured, StudyError> {
+    let mut out = Vec::with_capacity(markings.len());
+    for &(observer, session, set) in markings {
+        let ctx = format!("specimen {specimen} {observer} s{session}");
+        out.push(measure_pairs(
+            mesh,
+            set,
+            scheme,
+            Some(&plan.reference_pair),
+            options.method,
+            &options.snap,
+            &ctx,
+        )?);
+    }
+    let (euclidean_form, geodesic_form) = specimen_forms(mesh, cons, plan, options);
+    Ok(Measured {
+        markings: out,
+        euclidean_form,
+        geodesic_form,
+    })
+}
+
+/// The same results as [`measure_one_by_one`] (to the exact engine's direction symmetry,
+/// ~1e-13 relative) from **one** exact [`gnathos_geodesic::pair_distances`] call per
+/// specimen: every marking's pairs and the geodesic form's, over the distinct surface points
+/// (a consensus landmark in the form and in the consensus pairs is one point, its pairs one
+/// pair). One solver, one set of graph bounds, and one longest-first schedule over all the
+/// rows keep both cores busy to the end. `None` for other methods or when anything fails
+/// (the caller then measures one by one and reports that path's error).
+fn measure_batched(
+    mesh: &TriMesh,
+    markings: &[(&str, u32, &LandmarkSet)],
+    cons: &LandmarkSet,
+    scheme: &Scheme,
+    plan: &StudyPlan,
+    options: &StudyOptions,
+    specimen: &str,
+) -> Option<Measured> {
+    use crate::measure::plan_pairs;
+    if options.method != DistanceMethod::Exact {
+        return None;
+    }
+    let mut plans = Vec::with_capacity(markings.len());
+    for &(observer, session, set) in markings {
+        let ctx = format!("specimen {specimen} {observer} s{session}");
+        plans.push(
+            plan_pairs(
+                mesh,
+                set,
+                scheme,
+                Some(&plan.reference_pair),
+                &options.snap,
+                &ctx,
+            )
+            .ok()?,
+        );
+    }
+    // The Euclidean form as before; the geodesic form's points are the consensus marking's
+    // snapped points (the same set snapped with the same options).
+    let euclidean_form = if plan.edma_ids.len() < 2 {
+        None
+    } else {
+        crate::edma::specimen_form_matrix(
+            mesh,
+            cons,
+            &plan.edma_ids,
+            DistanceMethod::Euclidean,
+            &options.snap,
+            "consensus",
+        )
+        .ok()
+        .map(|m| to_rows(&m))
+    };
+    let comp = mesh.topology().face_component();
+    let form_points: Option<Vec<SurfacePoint>> = (options.geodesic_edma
+        && euclidean_form.is_some())
+    .then(|| {
+        let report = plans.last()?.report();
+        let pts: Vec<SurfacePoint> = plan
+            .edma_ids
+            .iter()
+            .map(|id| report.get(id).map(|l| l.surface_point))
+            .collect::<Option<_>>()?;
+        // Points on different components: no geodesic form (as `distance_matrix` refuses).
+        let c0 = comp[pts.first()?.face as usize];
+        pts.iter()
+            .all(|p| comp[p.face as usize] == c0)
+            .then_some(pts)
+    })
+    .flatten();
+    // Distinct surface points (same face, same barycentric bits), then every pair.
+    let mut points: Vec<SurfacePoint> = Vec::new();
+    let mut index_of = std::collections::HashMap::new();
+    let mut global = |p: &SurfacePoint| -> usize {
+        let key = (p.face, p.bary.map(f64::to_bits));
+        *index_of.entry(key).or_insert_with(|| {
+            points.push(*p);
+            points.len() - 1
+        })
+    };
+    let mut pairs: Vec<(usize, usize)> = Vec::new();
+    let mut spans = Vec::with_capacity(plans.len());
+    for p in &plans {
+        let local: Vec<usize> = p.points().iter().map(&mut global).collect();
+        let start = pairs.len();
+        pairs.extend(p.wanted().iter().map(|&(a, b)| (local[a], local[b])));
+        spans.push(start..pairs.len());
+    }
+    let form_start = pairs.len();
+    let form_index: Vec<usize> = form_points
+        .iter()
+        .flatten()
+        .map(&mut global)
+        .collect();
+    for i in 0..form_index.len() {
+        for j in i + 1..form_index.len() {
+            pairs.push((form_index[i], form_index[j]));
+        }
+    }
+    let d = if pairs.is_empty() {
+        Vec::new()
+    } else {
+        gnathos_geodesic::pair_distances(mesh, &points, &pairs, gnathos_geodesic::Method::Exact)
+            .ok()?
+    };
+    let mut out = Vec::with_capacity(plans.len());
+    for ((&(_, _, set), p), span) in markings.iter().zip(plans).zip(spans) {
+        let geo = (!span.is_empty()).then(|| &d[span]);
+        let m = p.finish(set, scheme, options.method, geo);
+        out.push((m, p.into_report()));
+    }
+    // The form as `geodesic_form_matrix` builds it: (d_ij + d_ji) / 2 of a symmetric matrix.
+    let geodesic_form = form_points.map(|pts| {
+        let k = pts.len();
+        let mut rows = vec![vec![0.0; k]; k];
+        let mut next = form_start;
+        for i in 0..k {
+            for j in i + 1..k {
+                let x = d[next];
+                next += 1;
+                rows[i][j] = 0.5 * (x + x);
+                rows[j][i] = 0.5 * (x + x);
+            }
+        }
+        rows
+    });
+    Some(Measured {
+        markings: out,
         euclidean_form,
         geodesic_form,
     })

@@ -277,20 +277,78 @@ pub fn geodesic_paths_at(
         }
     }
     progress.set_len(jobs.len() as u64);
+    // Pairs sharing an end are traced from one propagation from that end (the end in more
+    // pairs first), the groups in parallel; paths come back in job order, each from a to b.
+    use rayon::prelude::*;
+    let mut count = std::collections::HashMap::new();
+    for (_, a, b) in &jobs {
+        *count.entry(a.as_str()).or_insert(0usize) += 1;
+        *count.entry(b.as_str()).or_insert(0usize) += 1;
+    }
+    // (source id, [(job index, target id, reversed)])
+    let mut groups: Vec<(&str, Vec<(usize, &str, bool)>)> = Vec::new();
+    for (j, (_, a, b)) in jobs.iter().enumerate() {
+        let (src, dst, rev) = if count[b.as_str()] > count[a.as_str()] {
+            (b.as_str(), a.as_str(), true)
+        } else {
+            (a.as_str(), b.as_str(), false)
+        };
+        match groups.iter_mut().find(|g| g.0 == src) {
+            Some(g) => g.1.push((j, dst, rev)),
+            None => groups.push((src, vec![(j, dst, rev)])),
+        }
+    }
+    type Traced = (usize, std::result::Result<Vec<gnathos_mesh::nalgebra::Point3<f64>>, String>);
+    let traced: Vec<Vec<Traced>> = groups
+        .par_iter()
+        .map(|(src, members)| {
+            let Some(ps) = at(src) else {
+                return Vec::new();
+            };
+            let members: Vec<(usize, SurfacePoint, bool)> = members
+                .iter()
+                .filter_map(|&(j, dst, rev)| Some((j, at(dst)?, rev)))
+                .collect();
+            let targets: Vec<SurfacePoint> = members.iter().map(|m| m.1).collect();
+            let found = gnathos_geodesic::path::paths_from(&solver, &ps, &targets);
+            members
+                .iter()
+                .zip(found)
+                .map(|(&(j, _, rev), p)| {
+                    progress.inc(1);
+                    let (_, a, b) = &jobs[j];
+                    let p = p
+                        .map(|p| {
+                            let mut pts = p.points;
+                            if rev {
+                                pts.reverse();
+                            }
+                            pts
+                        })
+                        .map_err(|e| {
+                            format!("warning: {context}: no geodesic path {a}-{b}: {e}")
+                        });
+                    (j, p)
+                })
+                .collect()
+        })
+        .collect();
+    let mut traced: Vec<Traced> = traced.into_iter().flatten().collect();
+    traced.sort_by_key(|t| t.0);
+    let traced = traced.into_iter().map(|(j, p)| {
+        let (k, a, b) = &jobs[j];
+        Some(p.map(|points| ScenePath {
+            name: format!("path {a}-{b}"),
+            points,
+            color: PATH_COLORS[k % PATH_COLORS.len()],
+        }))
+    });
     let mut out = Vec::new();
     let mut notes = Vec::new();
-    for (k, a, b) in jobs {
-        progress.inc(1);
-        let (Some(pa), Some(pb)) = (at(&a), at(&b)) else {
-            continue;
-        };
-        match gnathos_geodesic::path::path(&solver, &pa, &pb) {
-            Ok(p) => out.push(ScenePath {
-                name: format!("path {a}-{b}"),
-                points: p.points,
-                color: PATH_COLORS[k % PATH_COLORS.len()],
-            }),
-            Err(e) => notes.push(format!("warning: {context}: no geodesic path {a}-{b}: {e}")),
+    for t in traced.flatten() {
+        match t {
+            Ok(p) => out.push(p),
+            Err(n) => notes.push(n),
         }
     }
     progress.finish();

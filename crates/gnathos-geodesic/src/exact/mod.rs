@@ -224,11 +224,23 @@ impl<'m> ExactSolver<'m> {
         from: &SurfacePoint,
         to: &SurfacePoint,
     ) -> Result<ExactField<'_, 'm>, GeodesicError> {
+        self.field_until_all(from, std::slice::from_ref(to))
+    }
+
+    /// Propagation with window recording, stopped once every one of `to` is settled (each
+    /// on `from`'s component); for several paths from one source.
+    pub(crate) fn field_until_all(
+        &self,
+        from: &SurfacePoint,
+        to: &[SurfacePoint],
+    ) -> Result<ExactField<'_, 'm>, GeodesicError> {
         let src = self.sources(std::slice::from_ref(from))?;
-        check_point(self.mesh, to)?;
-        check_same_component(self.mesh, &[*from, *to])?;
+        for t in to {
+            check_point(self.mesh, t)?;
+            check_same_component(self.mesh, &[*from, *t])?;
+        }
         let mut ws = Workspace::default();
-        let tg = self.targets(std::slice::from_ref(to), &[true]);
+        let tg = self.targets(to, &vec![true; to.len()]);
         ws.set_targets(&self.geo, tg);
         ws.run(&self.geo, self.mesh, &src, true, true, f64::INFINITY);
         Ok(ExactField::new(self, src, ws))

@@ -86,3 +86,25 @@ fn matrix_of_one_point_and_of_none() {
     assert_eq!(distance_matrix(&mesh, &[p]).unwrap(), vec![vec![0.0]]);
     assert!(distance_matrix(&mesh, &[]).unwrap().is_empty());
 }
+
+/// Regression: a pair listed twice (in either order) was computed once but copied from the
+/// never-computed duplicate, so every copy read 0 (found when the study batched a marking's
+/// pairs with the EDMA matrix that contains them).
+#[test]
+fn repeated_pairs_all_get_the_distance() {
+    let mesh = torus(40, 20, 30.0, 10.0);
+    let mut rng = Rng(5);
+    let pts: Vec<SurfacePoint> = (0..5).map(|_| random_point(&mesh, &mut rng)).collect();
+    let pairs = [(0, 1), (2, 3), (1, 0), (0, 1), (3, 4), (3, 2), (4, 4)];
+    let d = gnathos_geodesic::exact::pair_distances(&ExactSolver::new(&mesh), &pts, &pairs)
+        .unwrap();
+    let truth = brute_force(&mesh, &pts);
+    for (&(a, b), &x) in pairs.iter().zip(&d) {
+        let t = truth[a][b];
+        assert!((x - t).abs() <= 1e-9 * t + 1e-9, "pair ({a}, {b}): {x} vs {t}");
+    }
+    assert_eq!(d[0], d[2]);
+    assert_eq!(d[0], d[3]);
+    assert_eq!(d[1], d[5]);
+    assert_eq!(d[6], 0.0);
+}

@@ -319,3 +319,94 @@ fn landmark_files_not_matching_the_scheme_are_all_reported() {
         e => panic!("{e}"),
     }
 }
+
+/// The grid of `load_grid` with smooth bumps (z = 2.5 sin(x/9) cos(y/13) mm), so geodesics
+/// bend and the observers' z-noise snaps to different surface points on every marking.
+fn load_bumpy(path: &Path) -> Result<TriMesh, String> {
+    let g = load_grid(path)?;
+    let pos: Vec<[f64; 3]> = g
+        .positions()
+        .iter()
+        .map(|p| [p.x, p.y, 2.5 * (p.x / 9.0).sin() * (p.y / 13.0).cos()])
+        .collect();
+    let faces: Vec<[u32; 3]> = g.faces().to_vec();
+    let mut m = TriMesh::from_arrays(&pos, &faces).map_err(|e| e.to_string())?;
+    m.set_frame(Some(Frame::Ras));
+    m.set_units(Some(Units::Mm));
+    Ok(m)
+}
+
+/// `measure_specimen` computes every marking's pair lengths and the geodesic EDMA form in one
+/// exact `pair_distances` call per specimen; the old path (one `measure_pairs` per marking,
+/// one `specimen_form_matrix` for the form) must give the same numbers to 1e-12 relative.
+#[test]
+fn batched_specimen_matches_one_marking_at_a_time() {
+    use gnathos_morpho::edma::specimen_form_matrix;
+    use gnathos_morpho::measure::measure_pairs;
+    use gnathos_morpho::observers::consensus;
+    use gnathos_morpho::study::{measure_specimen, plan_study};
+    let dir = tempfile::tempdir().unwrap();
+    let manifest = write_study(dir.path());
+    let study = load_study(Manifest::from_file(&manifest).unwrap()).unwrap();
+    let opts = StudyOptions::default(); // exact, geodesic EDMA on
+    assert_eq!(opts.method, DistanceMethod::Exact);
+    assert!(opts.geodesic_edma);
+    let plan = plan_study(&study, &opts);
+    let index = 1; // scale 1.1
+    let new = measure_specimen(&study, &plan, index, &load_bumpy, &opts).unwrap();
+    // The old path, by hand.
+    let mesh = load_bumpy(&study.checked.manifest.specimens[index].mesh).unwrap();
+    let obs = &study.specimens[index].observations;
+    let (cons, _) = consensus(obs, Some(&mesh), &opts.snap, "c").unwrap();
+    let scheme = &study.checked.scheme;
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(b.abs()).max(1.0);
+    let mut records = new.local_ratios.iter();
+    let mut distinct_points = std::collections::BTreeSet::new();
+    for (observer, session, set) in obs
+        .iter()
+        .map(|o| (o.observer.as_str(), o.session, &o.set))
+        .chain(std::iter::once((CONSENSUS, 0, &cons)))
+    {
+        let (m, report) = measure_pairs(
+            &mesh,
+            set,
+            scheme,
+            Some(&plan.reference_pair),
+            DistanceMethod::Exact,
+            &opts.snap,
+            "old",
+        )
+        .unwrap();
+        for l in &report.landmarks {
+            distinct_points.insert((l.surface_point.face, l.surface_point.bary.map(f64::to_bits)));
+        }
+        for p in &m.pairs {
+            let r = records.next().unwrap();
+            assert_eq!((r.observer.as_str(), r.session), (observer, session));
+            assert_eq!((&r.pair, r.side), (&p.pair, p.side));
+            assert!(close(r.length, p.length.unwrap()), "{r:?} vs {p:?}");
+            assert!(close(r.local_ratio, p.local_ratio.unwrap()), "{r:?} vs {p:?}");
+            assert!(r.length > r.euclidean - 1e-9, "{r:?}");
+        }
+    }
+    assert!(records.next().is_none());
+    // The markings really differ (else the batch would share everything trivially).
+    assert!(distinct_points.len() > 3 * 31, "{}", distinct_points.len());
+    let old_form =
+        specimen_form_matrix(&mesh, &cons, &plan.edma_ids, DistanceMethod::Exact, &opts.snap, "c")
+            .unwrap();
+    let form = new.geodesic_form.as_ref().unwrap();
+    assert_eq!(form.len(), 31);
+    let mut bent = 0;
+    for (i, row) in form.iter().enumerate() {
+        for (j, &x) in row.iter().enumerate() {
+            assert!(close(x, old_form[(i, j)]), "({i}, {j}): {x} vs {}", old_form[(i, j)]);
+            let e = new.euclidean_form.as_ref().unwrap()[i][j];
+            assert!(x >= e - 1e-9);
+            if x > e * (1.0 + 1e-4) {
+                bent += 1;
+            }
+        }
+    }
+    assert!(bent > 100, "geodesics should bend over the bumps: {bent}");
+}

@@ -379,6 +379,9 @@ pub(crate) struct Workspace {
     /// Windows of each half-edge (side `3f + k`): interval as last seen and index.
     side_windows: Vec<Vec<(f64, f64, u32)>>,
     pub targets: Vec<Target>,
+    /// Early exit: targets not yet known settled (a target whose value is at most the
+    /// current queue key is final, since keys only grow; it is never evaluated again).
+    pending: Vec<u32>,
     pub record: bool,
     /// Windows and pseudo-source events whose smallest distance exceeds this are never
     /// queued (a known upper bound of every distance the query needs).
@@ -510,11 +513,20 @@ impl Workspace {
         best
     }
 
-    fn max_target(&self, geo: &Geometry, mesh: &TriMesh) -> f64 {
+    /// The largest value among the pending targets, dropping those settled at `key` (value
+    /// at most `key`: no later window or vertex can lower it). `key >= ` the result exactly
+    /// when `key >=` the largest value over every target, so the early exit stops where a
+    /// maximum over all targets would, evaluating fewer.
+    fn max_pending_target(&mut self, geo: &Geometry, mesh: &TriMesh, key: f64) -> f64 {
         let mut m: f64 = f64::NEG_INFINITY;
-        for i in 0..self.targets.len() {
-            if !self.targets[i].skip {
-                m = m.max(self.target_value(geo, mesh, i).0);
+        let mut k = 0;
+        while k < self.pending.len() {
+            let v = self.target_value(geo, mesh, self.pending[k] as usize).0;
+            if v <= key {
+                self.pending.swap_remove(k);
+            } else {
+                m = m.max(v);
+                k += 1;
             }
         }
         m
@@ -857,13 +869,16 @@ impl Workspace {
         }
         self.seed(geo, mesh, sources);
         let n_targets = self.targets.iter().filter(|t| !t.skip).count();
+        self.pending.clear();
+        self.pending
+            .extend((0..self.targets.len() as u32).filter(|&i| !self.targets[i as usize].skip));
         let mut bound = f64::INFINITY;
         let mut pops: usize = 0;
         let check_every = if n_targets <= 32 { 8 } else { 64 };
         while let Some(item) = self.heap.pop() {
             if early_exit && n_targets > 0 {
                 if pops.is_multiple_of(check_every) || item.key() >= bound {
-                    bound = self.max_target(geo, mesh);
+                    bound = self.max_pending_target(geo, mesh, item.key());
                 }
                 if item.key() >= bound {
                     break;

@@ -470,7 +470,9 @@ pub fn pair_distances(
     let mut first_of = std::collections::HashMap::new();
     let mut distinct = Vec::new();
     for &k in &order {
-        if first_of.insert(key(k), k).is_none() {
+        // The first of equal pairs computes; the others copy it (`insert` would keep the last).
+        if let std::collections::hash_map::Entry::Vacant(e) = first_of.entry(key(k)) {
+            e.insert(k);
             distinct.push(k);
         }
     }

@@ -386,12 +386,13 @@ fn batched_specimen_matches_one_marking_at_a_time() {
             assert_eq!((&r.pair, r.side), (&p.pair, p.side));
             assert!(close(r.length, p.length.unwrap()), "{r:?} vs {p:?}");
             assert!(close(r.local_ratio, p.local_ratio.unwrap()), "{r:?} vs {p:?}");
-            assert!(r.length > r.euclidean - 1e-9, "{r:?}");
+            assert!(r.length > r.euclidean.unwrap() - 1e-9, "{r:?}");
         }
     }
     assert!(records.next().is_none());
-    // The markings really differ (else the batch would share everything trivially).
-    assert!(distinct_points.len() > 3 * 31, "{}", distinct_points.len());
+    // The markings really differ (else the batch would share everything trivially): the
+    // noise has two sign patterns (sessions 1 and 2 repeat them), plus the consensus.
+    assert_eq!(distinct_points.len(), 3 * 31);
     let old_form =
         specimen_form_matrix(&mesh, &cons, &plan.edma_ids, DistanceMethod::Exact, &opts.snap, "c")
             .unwrap();

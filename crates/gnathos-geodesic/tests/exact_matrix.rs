@@ -96,12 +96,15 @@ fn repeated_pairs_all_get_the_distance() {
     let mut rng = Rng(5);
     let pts: Vec<SurfacePoint> = (0..5).map(|_| random_point(&mesh, &mut rng)).collect();
     let pairs = [(0, 1), (2, 3), (1, 0), (0, 1), (3, 4), (3, 2), (4, 4)];
-    let d = gnathos_geodesic::exact::pair_distances(&ExactSolver::new(&mesh), &pts, &pairs)
-        .unwrap();
+    let d =
+        gnathos_geodesic::exact::pair_distances(&ExactSolver::new(&mesh), &pts, &pairs).unwrap();
     let truth = brute_force(&mesh, &pts);
     for (&(a, b), &x) in pairs.iter().zip(&d) {
         let t = truth[a][b];
-        assert!((x - t).abs() <= 1e-9 * t + 1e-9, "pair ({a}, {b}): {x} vs {t}");
+        assert!(
+            (x - t).abs() <= 1e-9 * t + 1e-9,
+            "pair ({a}, {b}): {x} vs {t}"
+        );
     }
     assert_eq!(d[0], d[2]);
     assert_eq!(d[0], d[3]);

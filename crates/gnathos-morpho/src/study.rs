@@ -757,11 +757,7 @@ fn measure_batched(
         spans.push(start..pairs.len());
     }
     let form_start = pairs.len();
-    let form_index: Vec<usize> = form_points
-        .iter()
-        .flatten()
-        .map(&mut global)
-        .collect();
+    let form_index: Vec<usize> = form_points.iter().flatten().map(&mut global).collect();
     for i in 0..form_index.len() {
         for j in i + 1..form_index.len() {
             pairs.push((form_index[i], form_index[j]));

@@ -385,7 +385,10 @@ fn batched_specimen_matches_one_marking_at_a_time() {
             assert_eq!((r.observer.as_str(), r.session), (observer, session));
             assert_eq!((&r.pair, r.side), (&p.pair, p.side));
             assert!(close(r.length, p.length.unwrap()), "{r:?} vs {p:?}");
-            assert!(close(r.local_ratio, p.local_ratio.unwrap()), "{r:?} vs {p:?}");
+            assert!(
+                close(r.local_ratio, p.local_ratio.unwrap()),
+                "{r:?} vs {p:?}"
+            );
             assert!(r.length > r.euclidean.unwrap() - 1e-9, "{r:?}");
         }
     }
@@ -393,15 +396,25 @@ fn batched_specimen_matches_one_marking_at_a_time() {
     // The markings really differ (else the batch would share everything trivially): the
     // noise has two sign patterns (sessions 1 and 2 repeat them), plus the consensus.
     assert_eq!(distinct_points.len(), 3 * 31);
-    let old_form =
-        specimen_form_matrix(&mesh, &cons, &plan.edma_ids, DistanceMethod::Exact, &opts.snap, "c")
-            .unwrap();
+    let old_form = specimen_form_matrix(
+        &mesh,
+        &cons,
+        &plan.edma_ids,
+        DistanceMethod::Exact,
+        &opts.snap,
+        "c",
+    )
+    .unwrap();
     let form = new.geodesic_form.as_ref().unwrap();
     assert_eq!(form.len(), 31);
     let mut bent = 0;
     for (i, row) in form.iter().enumerate() {
         for (j, &x) in row.iter().enumerate() {
-            assert!(close(x, old_form[(i, j)]), "({i}, {j}): {x} vs {}", old_form[(i, j)]);
+            assert!(
+                close(x, old_form[(i, j)]),
+                "({i}, {j}): {x} vs {}",
+                old_form[(i, j)]
+            );
             let e = new.euclidean_form.as_ref().unwrap()[i][j];
             assert!(x >= e - 1e-9);
             if x > e * (1.0 + 1e-4) {

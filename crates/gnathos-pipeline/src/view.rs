@@ -286,7 +286,8 @@ pub fn geodesic_paths_at(
         *count.entry(b.as_str()).or_insert(0usize) += 1;
     }
     // (source id, [(job index, target id, reversed)])
-    let mut groups: Vec<(&str, Vec<(usize, &str, bool)>)> = Vec::new();
+    type Group<'a> = (&'a str, Vec<(usize, &'a str, bool)>);
+    let mut groups: Vec<Group<'_>> = Vec::new();
     for (j, (_, a, b)) in jobs.iter().enumerate() {
         let (src, dst, rev) = if count[b.as_str()] > count[a.as_str()] {
             (b.as_str(), a.as_str(), true)
@@ -298,7 +299,10 @@ pub fn geodesic_paths_at(
             None => groups.push((src, vec![(j, dst, rev)])),
         }
     }
-    type Traced = (usize, std::result::Result<Vec<gnathos_mesh::nalgebra::Point3<f64>>, String>);
+    type Traced = (
+        usize,
+        std::result::Result<Vec<gnathos_mesh::nalgebra::Point3<f64>>, String>,
+    );
     let traced: Vec<Vec<Traced>> = groups
         .par_iter()
         .map(|(src, members)| {
@@ -325,9 +329,7 @@ pub fn geodesic_paths_at(
                             }
                             pts
                         })
-                        .map_err(|e| {
-                            format!("warning: {context}: no geodesic path {a}-{b}: {e}")
-                        });
+                        .map_err(|e| format!("warning: {context}: no geodesic path {a}-{b}: {e}"));
                     (j, p)
                 })
                 .collect()

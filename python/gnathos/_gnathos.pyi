@@ -210,10 +210,13 @@ def transfer_landmarks(
     F: Faces,
     *,
     no_affine: bool = False,
-    samples: int = 2000,
+    samples: int = 1500,
     progress: Optional[ProgressCallback] = None,
 ) -> Dict[str, Any]:
-    """Places a template's landmarks on a new mesh; ``positions`` {id: (3,)}."""
+    """Places a template's landmarks on a new mesh (the ``gnathos landmark`` engine with one
+    template: features + RANSAC, scaled ICP, deformation, refinement; ``no_affine``: the
+    similarity only; ``samples`` registration samples per surface, as the CLI's
+    ``--samples``); ``positions`` {id: (3,)}."""
 
 def study(
     manifest: PathType,

@@ -140,36 +140,34 @@ fn scheme(py: Python<'_>, scheme: Option<&str>) -> PyResult<Option<Scheme>> {
         .py_err(py)
 }
 
+/// Reads one set of a landmark file through the pipeline's one landmark path, with the
+/// scheme resolved from its name: `read_landmarks`' keyword arguments are the CLI's
+/// `--specimen`, `--allow-missing`, `--ids-in-scheme-order`.
 fn read_set(
     py: Python<'_>,
     path: &std::path::Path,
-    scheme: Option<&Scheme>,
-    choice: &SetOptions,
-) -> PyResult<gnathos_mesh::LandmarkSet> {
+    scheme: Option<&str>,
+    specimen: Option<String>,
+    allow_missing: bool,
+    ids_in_scheme_order: bool,
+) -> PyResult<(Option<Scheme>, gnathos_mesh::LandmarkSet)> {
+    let scheme = self::scheme(py, scheme)?;
     let options = LoadOptions {
-        set: match &choice.specimen {
-            Some(s) => SetChoice::Specimen(Some(s.clone())),
+        set: match specimen {
+            Some(s) => SetChoice::Specimen(Some(s)),
             None => SetChoice::First,
         },
         check: CheckOptions {
-            allow_missing: choice.allow_missing,
-            ids_in_scheme_order: choice.ids_in_scheme_order,
+            allow_missing,
+            ids_in_scheme_order,
         },
         ..LoadOptions::default()
     };
     let loaded = py
-        .detach(|| load_landmarks(path, None, scheme, &options))
+        .detach(|| load_landmarks(path, None, scheme.as_ref(), &options))
         .py_err(py)?;
     warn_notes(py, &loaded.notes)?;
-    Ok(loaded.set)
-}
-
-/// Which set of a file and how it is checked (`read_landmarks`' keyword arguments; the CLI's
-/// `--specimen`, `--allow-missing`, `--ids-in-scheme-order`).
-struct SetOptions {
-    specimen: Option<String>,
-    allow_missing: bool,
-    ids_in_scheme_order: bool,
+    Ok((scheme, loaded.set))
 }
 
 /// Reads a landmark file (gnathos JSON, CSV, 3D Slicer .mrk.json/.fcsv, .pts, Morphologika,
@@ -193,13 +191,14 @@ pub fn read_landmarks<'py>(
     allow_missing: bool,
     ids_in_scheme_order: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let s = self::scheme(py, scheme)?;
-    let choice = SetOptions {
+    let (_, set) = read_set(
+        py,
+        &path,
+        scheme,
         specimen,
         allow_missing,
         ids_in_scheme_order,
-    };
-    let set = read_set(py, &path, s.as_ref(), &choice)?;
+    )?;
     convert::landmarks_out(py, &set)
 }
 
@@ -217,13 +216,14 @@ pub fn read_landmarks_array<'py>(
     allow_missing: bool,
     ids_in_scheme_order: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let s = self::scheme(py, scheme)?;
-    let choice = SetOptions {
+    let (s, set) = read_set(
+        py,
+        &path,
+        scheme,
         specimen,
         allow_missing,
         ids_in_scheme_order,
-    };
-    let set = read_set(py, &path, s.as_ref(), &choice)?;
+    )?;
     let ids: Vec<String> = match &s {
         Some(s) => s.ids(),
         None => set.landmarks.iter().map(|l| l.id.clone()).collect(),

@@ -295,13 +295,16 @@ pub fn register<'py>(
     Ok(out)
 }
 
-/// Places a template's landmarks on a new mesh (``gnathos transfer-landmarks``): 24 PCA
-/// starts, two-way trimmed similarity ICP, affine refinement (unless ``no_affine``),
-/// closest-point transfer. Returns the keys of ``gnathos transfer-landmarks --json``
-/// (``similarity_rms``, ``final_rms``, ``residual_rms``, ``side_check``, ``landmarks``: a list
-/// of {id, position, residual}, ...) plus ``positions``: {id: array([x, y, z])}.
+/// Places a template's landmarks on a new mesh (``gnathos transfer-landmarks``, the engine of
+/// ``gnathos landmark`` with one template): FPFH features + RANSAC on ``samples`` area-uniform
+/// samples per surface, scaled point-to-plane ICP, coherent-point-drift deformation and
+/// normal-matching refinement (``no_affine=True``: the similarity only), landmarks projected
+/// onto the surface. Returns the keys of ``gnathos transfer-landmarks --json``
+/// (``method``, ``deformed``, ``similarity_rms``, ``final_rms``, ``deformation_rms``,
+/// ``residual_rms``, ``side_check``, ``warnings``, ``landmarks``: a list of {id, position,
+/// residual}, ...) plus ``positions``: {id: array([x, y, z])}.
 #[pyfunction]
-#[pyo3(signature = (template_V, template_F, template_landmarks, V, F, *, no_affine = false, samples = 2000, progress = None))]
+#[pyo3(signature = (template_V, template_F, template_landmarks, V, F, *, no_affine = false, samples = 1500, progress = None))]
 pub fn transfer_landmarks<'py>(
     py: Python<'py>,
     template_V: &Bound<'py, PyAny>,

@@ -432,6 +432,47 @@ fn load_from_sets(
     Ok(loaded)
 }
 
+/// What `scale` and `register` read before computing, in this order: the source mesh, the
+/// source landmarks (against that mesh), the target mesh when given.
+pub(crate) struct SourceInputs {
+    /// The source mesh.
+    pub mesh: TriMesh,
+    /// The source landmarks, converted to the source mesh's frame and units.
+    pub source: Loaded,
+    /// The target mesh.
+    pub target_mesh: Option<TriMesh>,
+}
+
+/// Checks the outputs of `scale` / `register` (`--out`, `--transform`, `--out-landmarks`)
+/// before anything is read, then reads [`SourceInputs`].
+pub(crate) fn read_source_inputs(
+    outputs: [(&str, Option<&Path>); 3],
+    source_mesh: &Path,
+    source_landmarks: &Path,
+    source_choice: &FileChoice,
+    target_mesh: Option<&Path>,
+) -> Result<SourceInputs> {
+    // Every output before the first input is read and anything computed.
+    crate::outputs::check_output_files(&outputs)?;
+    let mesh = load_mesh(source_mesh, "the source mesh")?;
+    let source = load_chosen(
+        source_landmarks,
+        Some(&mesh),
+        Some("--source-landmarks"),
+        source_choice,
+        None,
+    )?;
+    let target_mesh = match target_mesh {
+        Some(p) => Some(load_mesh(p, "--target-mesh")?),
+        None => None,
+    };
+    Ok(SourceInputs {
+        mesh,
+        source,
+        target_mesh,
+    })
+}
+
 /// Reads the landmark file of a command that matches landmarks by id but checks no scheme
 /// (`register`, `scale`, `transfer-landmarks`, `geodesic FILE#ID`, truth files): the set
 /// `choice.specimen` names (the only one when `None`), positional files refused unless

@@ -11,7 +11,9 @@ use gnathos_mesh::{LandmarkSet, TriMesh};
 use serde::Serialize;
 
 use crate::error::{Context, PipelineError, Result};
-use crate::inputs::{load_chosen, load_mesh, snap, write_landmark_set, FileChoice};
+use crate::inputs::{
+    load_chosen, read_source_inputs, snap, write_landmark_set, FileChoice, SourceInputs,
+};
 
 /// A registration method.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -248,25 +250,22 @@ pub fn register_loaded(inputs: &RegisterInputs<'_>) -> Result<RegisterOutcome> {
 /// Reads the inputs, registers, writes the outputs.
 pub fn register(options: &RegisterOptions) -> Result<RegisterReport> {
     let mut notes = Vec::new();
-    // Every output before the first input is read and anything computed.
-    crate::outputs::check_output_files(&[
-        ("--out", Some(&options.output)),
-        ("--transform", options.transform.as_deref()),
-        ("--out-landmarks", options.output_landmarks.as_deref()),
-    ])?;
-    let mesh = load_mesh(&options.source_mesh, "the source mesh")?;
-    let src = load_chosen(
+    let SourceInputs {
+        mesh,
+        source: src,
+        target_mesh,
+    } = read_source_inputs(
+        [
+            ("--out", Some(&options.output)),
+            ("--transform", options.transform.as_deref()),
+            ("--out-landmarks", options.output_landmarks.as_deref()),
+        ],
+        &options.source_mesh,
         &options.source_landmarks,
-        Some(&mesh),
-        Some("--source-landmarks"),
         &options.source_choice,
-        None,
+        options.target_mesh.as_deref(),
     )?;
     notes.extend(src.notes);
-    let target_mesh = match &options.target_mesh {
-        Some(p) => Some(load_mesh(p, "--target-mesh")?),
-        None => None,
-    };
     let tgt = load_chosen(
         &options.target_landmarks,
         target_mesh.as_ref(),

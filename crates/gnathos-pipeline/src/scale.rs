@@ -10,7 +10,9 @@ use gnathos_mesh::{LandmarkSet, TriMesh};
 use serde::Serialize;
 
 use crate::error::{Context, OrInput, PipelineError, Result};
-use crate::inputs::{load_chosen, load_mesh, snap, write_landmark_set, FileChoice, Snapped};
+use crate::inputs::{
+    load_chosen, read_source_inputs, snap, write_landmark_set, FileChoice, Snapped, SourceInputs,
+};
 
 /// A scaling method.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
@@ -628,25 +630,22 @@ pub fn scale_loaded(inputs: &ScaleInputs<'_>) -> Result<ScaleOutcome> {
 /// Reads the inputs, scales, writes the outputs.
 pub fn scale(options: &ScaleOptions) -> Result<ScaleReport> {
     let mut notes = Vec::new();
-    // Every output before the first input is read and anything computed.
-    crate::outputs::check_output_files(&[
-        ("--out", Some(&options.output)),
-        ("--transform", options.transform.as_deref()),
-        ("--out-landmarks", options.output_landmarks.as_deref()),
-    ])?;
-    let mesh = load_mesh(&options.source_mesh, "the source mesh")?;
-    let src = load_chosen(
+    let SourceInputs {
+        mesh,
+        source: src,
+        target_mesh,
+    } = read_source_inputs(
+        [
+            ("--out", Some(&options.output)),
+            ("--transform", options.transform.as_deref()),
+            ("--out-landmarks", options.output_landmarks.as_deref()),
+        ],
+        &options.source_mesh,
         &options.source_landmarks,
-        Some(&mesh),
-        Some("--source-landmarks"),
         &options.source_choice,
-        None,
+        options.target_mesh.as_deref(),
     )?;
     notes.extend(src.notes);
-    let target_mesh = match &options.target_mesh {
-        Some(p) => Some(load_mesh(p, "--target-mesh")?),
-        None => None,
-    };
     let target = match &options.target_landmarks {
         Some(p) => {
             let t = load_chosen(

@@ -6,7 +6,7 @@ How they were made (this script, once, by hand; CI never runs it):
 
     ~/.gnathos-peers/bin/python python/tools/make_peer_fixtures.py
 
-with the peers venv of /work/shared/bench/README.md (pygeodesic 0.1.11 — Kirsanov's MMP
+with the peers venv of ../shared/bench/README.md (beside the repository) (pygeodesic 0.1.11 — Kirsanov's MMP
 code; potpourri3d 1.4.0 — geometry-central's heat method, t_coef = 1, use_robust = True
 i.e. intrinsic Delaunay). Each mesh is rebuilt by the tests from the same function; its
 vertex checksum is stored so a change of the generator is caught, not silently compared.

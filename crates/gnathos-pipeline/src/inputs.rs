@@ -124,6 +124,16 @@ pub struct LoadOptions {
     pub positional: Positional,
 }
 
+impl LoadOptions {
+    /// `e` prefixed with `reading {role}` when the options name a role.
+    fn with_role(&self, e: PipelineError) -> PipelineError {
+        match &self.role {
+            Some(role) => e.context(format!("reading {role}")),
+            None => e,
+        }
+    }
+}
+
 /// A landmark set read by [`load_landmarks`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct Loaded {
@@ -163,10 +173,7 @@ pub fn load_landmarks(
     scheme: Option<&Scheme>,
     options: &LoadOptions,
 ) -> Result<Loaded> {
-    let with_role = |e: PipelineError| match &options.role {
-        Some(role) => e.context(format!("reading {role}")),
-        None => e,
-    };
+    let with_role = |e: PipelineError| options.with_role(e);
     let sets = read_landmark_sets(path).map_err(with_role)?;
     load_from_sets(sets, path, mesh, scheme, options)
 }
@@ -181,10 +188,7 @@ pub fn load_landmarks_bytes(
     scheme: Option<&Scheme>,
     options: &LoadOptions,
 ) -> Result<Loaded> {
-    let with_role = |e: PipelineError| match &options.role {
-        Some(role) => e.context(format!("reading {role}")),
-        None => e,
-    };
+    let with_role = |e: PipelineError| options.with_role(e);
     let text = std::str::from_utf8(bytes).map_err(|e| {
         let offset = e.valid_up_to();
         with_role(
@@ -210,10 +214,7 @@ fn load_from_sets(
     scheme: Option<&Scheme>,
     options: &LoadOptions,
 ) -> Result<Loaded> {
-    let with_role = |e: PipelineError| match &options.role {
-        Some(role) => e.context(format!("reading {role}")),
-        None => e,
-    };
+    let with_role = |e: PipelineError| options.with_role(e);
     let n = sets.len();
     if n == 0 {
         let message = match &options.role {

@@ -61,11 +61,50 @@ fn main() {
         .iter()
         .map(|&i| SurfacePoint::at_vertex(&mesh, i as u32).unwrap())
         .collect();
-    let t = Instant::now();
-    let m = gnathos_geodesic::exact::distance_matrix(&mesh, &pts).unwrap();
-    println!(
-        "31x31 matrix {:.3}s (max {:.2} mm)",
-        t.elapsed().as_secs_f64(),
-        m.iter().flatten().fold(0.0f64, |a, &b| a.max(b))
-    );
+    let mut pairs = Vec::new();
+    for i in 0..pts.len() {
+        for j in i + 1..pts.len() {
+            pairs.push((i, j));
+        }
+    }
+    // Goal-directed pruning off, then on (the default), one after the other; best of 3.
+    let mut reference: Option<Vec<f64>> = None;
+    for goal in [false, true] {
+        let solver = ExactSolver::new(&mesh).with_goal_pruning(goal);
+        let mut best = f64::INFINITY;
+        let mut cpu_best = f64::INFINITY;
+        let mut out = None;
+        for _ in 0..3 {
+            let (t, c) = (Instant::now(), cpu_seconds());
+            let r = gnathos_geodesic::exact::pair_distances_with_stats(&solver, &pts, &pairs)
+                .unwrap();
+            best = best.min(t.elapsed().as_secs_f64());
+            cpu_best = cpu_best.min(cpu_seconds() - c);
+            out = Some(r);
+        }
+        let (d, st) = out.unwrap();
+        let worst = reference.as_ref().map_or(0.0, |r| {
+            r.iter()
+                .zip(&d)
+                .map(|(a, b)| (a - b).abs() / a.abs().max(1e-300))
+                .fold(0.0f64, f64::max)
+        });
+        println!(
+            "31x31 matrix goal_pruning={goal} {best:.3}s wall, {cpu_best:.3}s CPU (max {:.2} mm) {st:?} worst rel diff vs off {worst:.2e}",
+            d.iter().fold(0.0f64, |a, &b| a.max(b))
+        );
+        reference.get_or_insert(d);
+    }
+}
+
+/// User + system CPU seconds of this process so far (Linux `/proc/self/stat`).
+fn cpu_seconds() -> f64 {
+    let Ok(s) = std::fs::read_to_string("/proc/self/stat") else {
+        return f64::NAN;
+    };
+    let after = s.rsplit(')').next().unwrap_or("");
+    let f: Vec<&str> = after.split_whitespace().collect();
+    let ticks = |i: usize| f.get(i).and_then(|x| x.parse::<f64>().ok()).unwrap_or(f64::NAN);
+    // Fields 14 and 15 (utime, stime) are at 11 and 12 after the command name.
+    (ticks(11) + ticks(12)) / 100.0
 }

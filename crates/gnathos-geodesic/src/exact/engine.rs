@@ -70,6 +70,9 @@ impl Hyp for f64 {
 const SNAP: f64 = 1e-9;
 /// Relative slack of the trimming comparison: keeping slightly more is always safe.
 const TRIM_REL: f64 = 1e-12;
+/// Relative slack of the goal test's bounds: a window on a shortest path to a target
+/// passes the test with this much to spare, whatever the rounding of its lengths.
+const GOAL_REL: f64 = 1e-9;
 
 /// Face across a side: the neighbour and which of its sides is the shared edge.
 #[derive(Debug, Clone, Copy)]
@@ -103,6 +106,12 @@ pub(crate) struct Geometry {
     /// leave them in (angles ≥ π on both sides of the path; Mitchell, Mount and
     /// Papadimitriou 1987).
     pub cone_ok: Vec<bool>,
+    /// Vertex positions (for the goal test of pseudo-source events).
+    pub vertex_pos: Vec<[f64; 3]>,
+    /// Side `3f + k` in 3D: its start corner `k` and the unit direction to corner `k + 1`
+    /// (for the goal test of windows: a window's interval `[b0, b1]` is the segment
+    /// `start + [b0, b1]·dir`).
+    pub side_line: Vec<[f64; 6]>,
 }
 
 impl Geometry {
@@ -115,6 +124,7 @@ impl Geometry {
         let mut side_c = vec![[0.0; 2]; 3 * nf];
         let mut angle = vec![0.0f64; nv];
         let mut corner_angle = vec![0.0f64; 3 * nf];
+        let mut side_line = vec![[0.0; 6]; 3 * nf];
         for (f, fv) in faces.iter().enumerate() {
             for k in 0..3 {
                 let a = pos[fv[k] as usize];
@@ -124,6 +134,8 @@ impl Geometry {
                 let ac = c - a;
                 let l = ab.norm();
                 side_len[3 * f + k] = l;
+                let u = if l > 0.0 { ab / l } else { ab * 0.0 };
+                side_line[3 * f + k] = [a.x, a.y, a.z, u.x, u.y, u.z];
                 if l > 0.0 && l.is_finite() {
                     let cx = ac.dot(&ab) / l;
                     let cy = ab.cross(&ac).norm() / l;
@@ -185,6 +197,8 @@ impl Geometry {
             corner_angle,
             total_angle: angle,
             cone_ok: vec![false; nv],
+            vertex_pos: pos.iter().map(|p| [p.x, p.y, p.z]).collect(),
+            side_line,
         };
         geo.build_fans(mesh);
         geo
@@ -352,6 +366,11 @@ pub(crate) struct Target {
     next: u32,
     /// Excluded (other component): infinite and never awaited.
     pub skip: bool,
+    /// The point in 3D (for the goal test).
+    pub pos: [f64; 3],
+    /// A known upper bound of its distance (the length of a real surface path, e.g. along
+    /// the edge graph; `f64::INFINITY` when none): only the goal test reads it.
+    pub upper: f64,
 }
 
 /// A source: face and barycentric weights, or a vertex.
@@ -386,6 +405,13 @@ pub(crate) struct Workspace {
     /// Windows and pseudo-source events whose smallest distance exceeds this are never
     /// queued (a known upper bound of every distance the query needs).
     limit: f64,
+    /// Goal-directed pruning on (set per run): windows and pseudo-source events that
+    /// cannot lead to a pending target shorter than its bound are dropped.
+    goal_on: bool,
+    /// The pending targets as `[x, y, z, bound]`: bound ≥ the target's final distance.
+    goal: Vec<[f64; 4]>,
+    /// Statistics: windows and pseudo-source events dropped by the goal test.
+    pub pruned: usize,
     /// Statistics: windows created and propagated.
     pub created: usize,
     /// Windows propagated.
@@ -420,6 +446,9 @@ impl Workspace {
         self.limit = limit;
         self.created = 0;
         self.propagated = 0;
+        self.pruned = 0;
+        self.goal_on = false;
+        self.goal.clear();
     }
 
     /// Sets the targets (interior points; vertices are read from `dist`).
@@ -449,8 +478,17 @@ impl Workspace {
         }
     }
 
-    pub fn new_target(face: u32, bary: [f64; 3], vertex: Option<u32>, skip: bool) -> Target {
+    pub fn new_target(
+        face: u32,
+        bary: [f64; 3],
+        vertex: Option<u32>,
+        skip: bool,
+        pos: [f64; 3],
+        upper: f64,
+    ) -> Target {
         Target {
+            pos,
+            upper,
             face,
             bary,
             in_frame: [[0.0; 2]; 3],
@@ -482,7 +520,11 @@ impl Workspace {
                 self.pred[v as usize] = origin;
             }
             if geo.pseudo[v as usize] && d <= self.limit {
-                self.heap.push(d, VERTEX | v);
+                if self.goal_on && self.beyond_goal(geo.vertex_pos[v as usize], d, 0.0) {
+                    self.pruned += 1;
+                } else {
+                    self.heap.push(d, VERTEX | v);
+                }
             }
         }
     }
@@ -520,16 +562,56 @@ impl Workspace {
     fn max_pending_target(&mut self, geo: &Geometry, mesh: &TriMesh, key: f64) -> f64 {
         let mut m: f64 = f64::NEG_INFINITY;
         let mut k = 0;
+        self.goal.clear();
         while k < self.pending.len() {
-            let v = self.target_value(geo, mesh, self.pending[k] as usize).0;
+            let i = self.pending[k] as usize;
+            let v = self.target_value(geo, mesh, i).0;
             if v <= key {
                 self.pending.swap_remove(k);
             } else {
                 m = m.max(v);
+                let t = &self.targets[i];
+                let bound = v.min(t.upper);
+                self.goal.push([
+                    t.pos[0],
+                    t.pos[1],
+                    t.pos[2],
+                    bound + GOAL_REL * bound.abs(),
+                ]);
                 k += 1;
             }
         }
         m
+    }
+
+    /// The goal test: true when every path through the 3D segment of centre `p` and
+    /// half-length `h`, arriving there at distance at least `lb`, is longer than the bound
+    /// of every pending target (`lb + |x − t| ≥ lb + |p − t| − h` for the segment's points
+    /// `x`, and the rest of such a path, from `x` to `t`, is at least `|x − t|` long).
+    #[inline]
+    fn beyond_goal(&self, p: [f64; 3], lb: f64, h: f64) -> bool {
+        for g in &self.goal {
+            // Needs |p − t| > bound − lb + h.
+            let r = g[3] - lb + h;
+            if !(r < 0.0) {
+                let (dx, dy, dz) = (p[0] - g[0], p[1] - g[1], p[2] - g[2]);
+                if !(dx * dx + dy * dy + dz * dz > r * r) {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+
+    /// The goal test of a window (see [`Workspace::beyond_goal`]).
+    #[inline]
+    fn window_beyond_goal(&self, geo: &Geometry, w: &Window) -> bool {
+        let s = &geo.side_line[3 * w.face as usize + w.side as usize];
+        let mid = 0.5 * (w.b0 + w.b1);
+        // Half-length, widened for the rounding of the centre.
+        let h = 0.5 * (w.b1 - w.b0) * (1.0 + 1e-12) + 1e-12 * mid.abs();
+        let p = [s[0] + mid * s[3], s[1] + mid * s[4], s[2] + mid * s[5]];
+        self.beyond_goal(p, w.min_distance(), h)
     }
 
     /// Pushes a window onto side `side` of face `g` after trimming; drops it if nothing
@@ -547,6 +629,10 @@ impl Workspace {
             return;
         }
         if !self.trim(geo, &mut w) {
+            return;
+        }
+        if self.goal_on && self.window_beyond_goal(geo, &w) {
+            self.pruned += 1;
             return;
         }
         // Trim against the windows already on this half-edge (MMP-style): each keeps
@@ -839,6 +925,7 @@ impl Workspace {
         early_exit: bool,
         record: bool,
         limit: f64,
+        goal_pruning: bool,
     ) {
         self.reset(geo, record, limit);
         for t in &mut self.targets {
@@ -867,11 +954,17 @@ impl Workspace {
                 }
             }
         }
-        self.seed(geo, mesh, sources);
         let n_targets = self.targets.iter().filter(|t| !t.skip).count();
         self.pending.clear();
         self.pending
             .extend((0..self.targets.len() as u32).filter(|&i| !self.targets[i as usize].skip));
+        if goal_pruning && early_exit && n_targets > 0 {
+            // The goal's first bounds: the targets' known upper bounds (nothing settles at
+            // a key of −∞).
+            self.max_pending_target(geo, mesh, f64::NEG_INFINITY);
+            self.goal_on = true;
+        }
+        self.seed(geo, mesh, sources);
         let mut bound = f64::INFINITY;
         let mut pops: usize = 0;
         let check_every = if n_targets <= 32 { 8 } else { 64 };
@@ -893,6 +986,10 @@ impl Workspace {
                 if d < item.key() || d >= self.emitted[v as usize] * (1.0 - 1e-14) {
                     continue;
                 }
+                if self.goal_on && self.beyond_goal(geo.vertex_pos[v as usize], d, 0.0) {
+                    self.pruned += 1;
+                    continue;
+                }
                 self.emitted[v as usize] = d;
                 self.emit_vertex(geo, mesh, v, d, Origin::Vertex(v), false);
                 continue;
@@ -904,6 +1001,12 @@ impl Workspace {
             }
             let alive = self.trim(geo, &mut w);
             if !alive {
+                self.windows[idx as usize].b1 = self.windows[idx as usize].b0;
+                continue;
+            }
+            if self.goal_on && self.window_beyond_goal(geo, &w) {
+                // Bounds fell since it was queued; dead, so no later window is cut by it.
+                self.pruned += 1;
                 self.windows[idx as usize].b1 = self.windows[idx as usize].b0;
                 continue;
             }

@@ -58,6 +58,8 @@ thread_local! {
 pub struct ExactSolver<'m> {
     mesh: Cow<'m, TriMesh>,
     geo: Geometry,
+    /// Goal-directed pruning of targeted propagations (see [`ExactSolver::with_goal_pruning`]).
+    goal_pruning: bool,
 }
 
 /// Counters of one propagation (for profiling and tests).
@@ -67,6 +69,16 @@ pub struct PropagationStats {
     pub windows_created: usize,
     /// Windows propagated across a face.
     pub windows_propagated: usize,
+    /// Windows and pseudo-source events dropped by the goal test (targeted queries only).
+    pub windows_pruned: usize,
+}
+
+impl PropagationStats {
+    fn add(&mut self, o: &Self) {
+        self.windows_created += o.windows_created;
+        self.windows_propagated += o.windows_propagated;
+        self.windows_pruned += o.windows_pruned;
+    }
 }
 
 impl<'m> ExactSolver<'m> {
@@ -75,7 +87,18 @@ impl<'m> ExactSolver<'m> {
         Self {
             geo: Geometry::new(mesh),
             mesh: Cow::Borrowed(mesh),
+            goal_pruning: true,
         }
+    }
+
+    /// Turns the goal-directed pruning of targeted queries on (the default) or off.
+    /// Off, a propagation with targets (distances to targets, pair distances, paths) is
+    /// the plain early-exit one; on, it also drops every window that cannot lead to a
+    /// target shorter than that target's known upper bound (see the module docs). Both
+    /// give the same distances and paths; off exists for tests and measurements.
+    pub fn with_goal_pruning(mut self, on: bool) -> Self {
+        self.goal_pruning = on;
+        self
     }
 
     /// The mesh this solver works on.
@@ -91,6 +114,7 @@ impl ExactSolver<'static> {
         Self {
             geo: Geometry::new(&mesh),
             mesh: Cow::Owned(mesh),
+            goal_pruning: true,
         }
     }
 }
@@ -136,27 +160,52 @@ impl<'m> ExactSolver<'m> {
         Ok(WORKSPACE.with(|ws| {
             let mut ws = ws.borrow_mut();
             ws.set_targets(&self.geo, Vec::new());
-            ws.run(&self.geo, &self.mesh, &src, false, false, f64::INFINITY);
+            ws.run(&self.geo, &self.mesh, &src, false, false, f64::INFINITY, false);
             let stats = PropagationStats {
                 windows_created: ws.created,
                 windows_propagated: ws.propagated,
+                windows_pruned: 0,
             };
             (ws.dist.clone(), stats)
         }))
     }
 
-    fn targets(&self, targets: &[SurfacePoint], comp_ok: &[bool]) -> Vec<Target> {
+    /// The targets of a propagation, with known upper bounds of their distances
+    /// (`uppers`, lengths of real surface paths; infinite: none known).
+    fn targets(&self, targets: &[SurfacePoint], comp_ok: &[bool], uppers: &[f64]) -> Vec<Target> {
         targets
             .iter()
             .zip(comp_ok)
-            .map(|(t, &ok)| {
+            .zip(uppers)
+            .map(|((t, &ok), &upper)| {
+                let p = t.position(&self.mesh);
                 Workspace::new_target(
                     t.face,
                     normalized(t.bary),
                     t.as_vertex(&self.mesh, 1e-12),
                     !ok,
+                    [p.x, p.y, p.z],
+                    upper,
                 )
             })
+            .collect()
+    }
+
+    /// Upper bounds of the distances from the nearest of `sources` to each of `targets`
+    /// for the goal test: edge-graph distance to a corner of the target's face, then
+    /// straight to the target (a real surface path). Infinite when pruning is off.
+    fn upper_bounds(&self, sources: &[SurfacePoint], targets: &[SurfacePoint]) -> Vec<f64> {
+        let none = || vec![f64::INFINITY; targets.len()];
+        if !self.goal_pruning || targets.is_empty() {
+            return none();
+        }
+        let Ok(g) = crate::graph::distances(&self.mesh, sources) else {
+            return none();
+        };
+        let pos = self.mesh.positions();
+        targets
+            .iter()
+            .map(|q| graph_to_point(&self.mesh, &g, q, pos))
             .collect()
     }
 
@@ -177,19 +226,27 @@ impl<'m> ExactSolver<'m> {
         sources: &[SurfacePoint],
         targets: &[SurfacePoint],
     ) -> Result<Vec<f64>, GeodesicError> {
-        self.multi_distances_within(sources, targets, f64::INFINITY)
+        for p in sources.iter().chain(targets) {
+            check_point(&self.mesh, p)?;
+        }
+        let uppers = self.upper_bounds(sources, targets);
+        Ok(self
+            .multi_distances_within(sources, targets, f64::INFINITY, &uppers)?
+            .0)
     }
 
     /// Like [`ExactSolver::multi_distances_to`], given an upper bound `limit` of every
     /// target's distance (a length of real surface paths, e.g. the edge-graph distance):
     /// nothing farther is propagated. A `limit` below a target's true distance leaves
-    /// that target with an upper bound only (or `f64::INFINITY`).
+    /// that target with an upper bound only (or `f64::INFINITY`). `uppers`: a known upper
+    /// bound of each target's distance, for the goal test (infinite: none).
     fn multi_distances_within(
         &self,
         sources: &[SurfacePoint],
         targets: &[SurfacePoint],
         limit: f64,
-    ) -> Result<Vec<f64>, GeodesicError> {
+        uppers: &[f64],
+    ) -> Result<(Vec<f64>, PropagationStats), GeodesicError> {
         let src = self.sources(sources)?;
         for t in targets {
             check_point(&self.mesh, t)?;
@@ -202,14 +259,28 @@ impl<'m> ExactSolver<'m> {
                     .any(|s| comp[s.face as usize] == comp[t.face as usize])
             })
             .collect();
-        let tg = self.targets(targets, &ok);
+        let tg = self.targets(targets, &ok, uppers);
         Ok(WORKSPACE.with(|ws| {
             let mut ws = ws.borrow_mut();
             ws.set_targets(&self.geo, tg);
-            ws.run(&self.geo, &self.mesh, &src, true, false, limit);
-            (0..targets.len())
+            ws.run(
+                &self.geo,
+                &self.mesh,
+                &src,
+                true,
+                false,
+                limit,
+                self.goal_pruning,
+            );
+            let d = (0..targets.len())
                 .map(|i| ws.target_value(&self.geo, &self.mesh, i).0)
-                .collect()
+                .collect();
+            let stats = PropagationStats {
+                windows_created: ws.created,
+                windows_propagated: ws.propagated,
+                windows_pruned: ws.pruned,
+            };
+            (d, stats)
         }))
     }
 
@@ -228,7 +299,7 @@ impl<'m> ExactSolver<'m> {
     pub fn field(&self, sources: &[SurfacePoint]) -> Result<ExactField<'_, 'm>, GeodesicError> {
         let src = self.sources(sources)?;
         let mut ws = Workspace::default();
-        ws.run(&self.geo, &self.mesh, &src, false, true, f64::INFINITY);
+        ws.run(&self.geo, &self.mesh, &src, false, true, f64::INFINITY, false);
         Ok(ExactField::new(self, src, ws))
     }
 
@@ -254,11 +325,35 @@ impl<'m> ExactSolver<'m> {
             check_same_component(&self.mesh, &[*from, *t])?;
         }
         let mut ws = Workspace::default();
-        let tg = self.targets(to, &vec![true; to.len()]);
+        let uppers = self.upper_bounds(std::slice::from_ref(from), to);
+        let tg = self.targets(to, &vec![true; to.len()], &uppers);
         ws.set_targets(&self.geo, tg);
-        ws.run(&self.geo, &self.mesh, &src, true, true, f64::INFINITY);
+        ws.run(
+            &self.geo,
+            &self.mesh,
+            &src,
+            true,
+            true,
+            f64::INFINITY,
+            self.goal_pruning,
+        );
         Ok(ExactField::new(self, src, ws))
     }
+}
+
+/// Edge-graph distance `g` (per vertex) continued straight from a corner of `q`'s face to
+/// `q`: the length of a real surface path.
+fn graph_to_point(
+    mesh: &TriMesh,
+    g: &[f64],
+    q: &SurfacePoint,
+    pos: &[nalgebra::Point3<f64>],
+) -> f64 {
+    let x = q.position(mesh);
+    mesh.faces()[q.face as usize]
+        .iter()
+        .map(|&c| g[c as usize] + (pos[c as usize] - x).norm())
+        .fold(f64::INFINITY, f64::min)
 }
 
 fn normalized(b: [f64; 3]) -> [f64; 3] {
@@ -427,11 +522,21 @@ pub fn pair_distances(
     points: &[SurfacePoint],
     pairs: &[(usize, usize)],
 ) -> Result<Vec<f64>, GeodesicError> {
+    Ok(pair_distances_with_stats(solver, points, pairs)?.0)
+}
+
+/// Like [`pair_distances`], also returning the propagation counters summed over rows.
+pub fn pair_distances_with_stats(
+    solver: &ExactSolver<'_>,
+    points: &[SurfacePoint],
+    pairs: &[(usize, usize)],
+) -> Result<(Vec<f64>, PropagationStats), GeodesicError> {
     let mesh: &TriMesh = &solver.mesh;
     let n = points.len();
     let mut out = vec![0.0; pairs.len()];
+    let mut stats = PropagationStats::default();
     if pairs.iter().all(|&(a, b)| a == b) {
-        return Ok(out);
+        return Ok((out, stats));
     }
     // Upper bounds from the edge graph: graph distance to a face corner, then straight.
     // Per point in any pair: graph distances to the other points, and to every vertex
@@ -454,13 +559,7 @@ pub fn pair_distances(
             let g = crate::graph::distances(mesh, std::slice::from_ref(&points[i]))?;
             let to_points = points
                 .iter()
-                .map(|q| {
-                    let x = q.position(mesh);
-                    mesh.faces()[q.face as usize]
-                        .iter()
-                        .map(|&c| g[c as usize] + (pos[c as usize] - x).norm())
-                        .fold(f64::INFINITY, f64::min)
-                })
+                .map(|q| graph_to_point(mesh, &g, q, pos))
                 .collect();
             let mut sorted: Vec<f64> = g.into_iter().filter(|d| d.is_finite()).collect();
             sorted.sort_by(f64::total_cmp);
@@ -566,7 +665,7 @@ pub fn pair_distances(
     // Longest rows first, each worker taking the next row (longest-processing-time).
     let next = std::sync::atomic::AtomicUsize::new(0);
     let workers = rayon::current_num_threads().clamp(1, rows.len().max(1));
-    type Rows = Vec<(usize, Vec<f64>)>;
+    type Rows = Vec<(usize, Vec<f64>, PropagationStats)>;
     let results: Result<Vec<Rows>, GeodesicError> = (0..workers)
         .into_par_iter()
         .with_max_len(1)
@@ -580,25 +679,39 @@ pub fn pair_distances(
                 let targets: Vec<SurfacePoint> =
                     row_pairs[i].iter().map(|&p| points[other(p, i)]).collect();
                 // Slack: the bound is a sum of rounded lengths.
-                let limit = radius[i] * (1.0 + 1e-9) + 1e-9;
-                let d = solver.multi_distances_within(
+                let slack = |b: f64| b * (1.0 + 1e-9) + 1e-9;
+                let limit = slack(radius[i]);
+                // Each target's own graph bound, for the goal test.
+                let uppers: Vec<f64> = row_pairs[i]
+                    .iter()
+                    .map(|&p| {
+                        if solver.goal_pruning {
+                            slack(pair_bound[p])
+                        } else {
+                            f64::INFINITY
+                        }
+                    })
+                    .collect();
+                let (d, st) = solver.multi_distances_within(
                     std::slice::from_ref(&points[i]),
                     &targets,
                     limit,
+                    &uppers,
                 )?;
-                done.push((i, d));
+                done.push((i, d, st));
             }
         })
         .collect();
-    for (i, d) in results?.into_iter().flatten() {
+    for (i, d, st) in results?.into_iter().flatten() {
         for (&k, &x) in row_pairs[i].iter().zip(&d) {
             out[k] = x;
         }
+        stats.add(&st);
     }
     for k in 0..pairs.len() {
         if pairs[k].0 != pairs[k].1 {
             out[k] = out[first_of[&key(k)]];
         }
     }
-    Ok(out)
+    Ok((out, stats))
 }

@@ -16,6 +16,38 @@
 //! the propagation order, so — unlike VTP's triangle-oriented pruning — no vertex is left
 //! unreached on smooth spheres or tori.
 //!
+//! ## Goal-directed pruning (targeted queries)
+//!
+//! A propagation with targets (distances to targets, [`pair_distances`], paths) knows an
+//! upper bound `B(t)` of each pending target's distance: its current value, and from the
+//! start the edge-graph distance (a real surface path, so never below the exact one).
+//! A window whose interval `I` is reached at distance at least `lb` (its smallest
+//! distance) stands only for paths that reach `t` no shorter than `lb + min_{x∈I}|x − t|`,
+//! since the rest of such a path, from `x` to `t`, is at least the straight 3D distance.
+//! When that exceeds `B(t)` (with 1e-9 relative slack) for every pending target, the
+//! window is dropped — when queued, and again when popped, as bounds only fall; a
+//! pseudo-source event at vertex `v` and distance `d` likewise when `d + |v − t| > B(t)`
+//! for all `t`. The test uses the interval's centre and half-length (`|x − t| ≥ |c − t| − h`).
+//!
+//! Why the results stay exact: let `γ` be a shortest path to a pending target `t`,
+//! length `d*(t) ≤ B(t)`. Every point `x` of `γ` has `d(x) + |x − t| ≤ d(x) + d(x, t) =
+//! d*(t)`, so no window or pseudo-source event that carries `γ` is ever dropped. Dropping
+//! the others only removes real path lengths: the vertex filter and the window-vs-window
+//! trimming then cut *less* (a part carrying `γ` is exact, so no real path length is
+//! below it, and such parts were never cut), and vertex distances away from the targets
+//! may stay above their exact values — still lengths of real paths, which is all the
+//! vertex filter and the saddle cones need (a vertex on `γ` is reached by `γ`'s carriers
+//! and gets its exact distance before its exact event is popped; an earlier emission
+//! from an overestimate only adds real paths). The queue order is unchanged (keys are the
+//! windows' smallest distances), so the early exit settles a target exactly when the
+//! unpruned propagation would: `γ`'s carriers all have keys at most `d*(t)`. So the
+//! targets' values, and the windows they are traced back through (paths), are those of
+//! the unpruned propagation; only vertex distances far from the targets differ, and
+//! nothing of a targeted propagation exposes them (the distance queries return target
+//! values, the recorded fields behind [`crate::path::path`] and
+//! [`crate::path::paths_from`] are read only along the traced paths).
+//! [`ExactSolver::with_goal_pruning`] turns it off (tests compare both to 1e-12).
+//!
 //! Conventions: distances in mesh units (mm), `f64::INFINITY` where unreachable (another
 //! connected component). Sources and targets are [`SurfacePoint`]s (a vertex, or a point
 //! inside or on the border of a face); distances at points inside faces are evaluated

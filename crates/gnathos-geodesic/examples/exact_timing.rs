@@ -76,8 +76,8 @@ fn main() {
         let mut out = None;
         for _ in 0..3 {
             let (t, c) = (Instant::now(), cpu_seconds());
-            let r = gnathos_geodesic::exact::pair_distances_with_stats(&solver, &pts, &pairs)
-                .unwrap();
+            let r =
+                gnathos_geodesic::exact::pair_distances_with_stats(&solver, &pts, &pairs).unwrap();
             best = best.min(t.elapsed().as_secs_f64());
             cpu_best = cpu_best.min(cpu_seconds() - c);
             out = Some(r);
@@ -104,7 +104,11 @@ fn cpu_seconds() -> f64 {
     };
     let after = s.rsplit(')').next().unwrap_or("");
     let f: Vec<&str> = after.split_whitespace().collect();
-    let ticks = |i: usize| f.get(i).and_then(|x| x.parse::<f64>().ok()).unwrap_or(f64::NAN);
+    let ticks = |i: usize| {
+        f.get(i)
+            .and_then(|x| x.parse::<f64>().ok())
+            .unwrap_or(f64::NAN)
+    };
     // Fields 14 and 15 (utime, stime) are at 11 and 12 after the command name.
     (ticks(11) + ticks(12)) / 100.0
 }

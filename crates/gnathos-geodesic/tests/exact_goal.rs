@@ -62,7 +62,12 @@ fn check(mesh: &TriMesh, name: &str, n: usize, seed: u64) {
     for (i, (&x, &y)) in a.iter().zip(&b).enumerate() {
         assert!(rel(x, y) <= 1e-12, "{name} 0→{}: {x} vs {y}", i + 1);
         // The same pair from the pair planner (either end).
-        assert!(rel(x, d_off[i]) <= 1e-9, "{name} 0→{}: {x} vs {}", i + 1, d_off[i]);
+        assert!(
+            rel(x, d_off[i]) <= 1e-9,
+            "{name} 0→{}: {x} vs {}",
+            i + 1,
+            d_off[i]
+        );
     }
     let pa = paths_from(&on, src, rest);
     let pb = paths_from(&off, src, rest);
@@ -107,7 +112,12 @@ fn pruned_equals_unpruned_on_bone_a() {
 
 #[test]
 fn pruned_equals_unpruned_on_cortical_bone() {
-    real("CorticalBone", "OpenMandible/CorticalBone.1.boundary.ply", 10, 12);
+    real(
+        "CorticalBone",
+        "OpenMandible/CorticalBone.1.boundary.ply",
+        10,
+        12,
+    );
 }
 
 #[test]
@@ -127,7 +137,12 @@ fn pruned_equals_unpruned_on_the_synthetic_class() {
     };
     for (i, p) in params.iter().enumerate() {
         let specimen = generate(p, &opts).unwrap();
-        check(&specimen.mesh, &format!("synth_S{}", i + 1), 10, 20 + i as u64);
+        check(
+            &specimen.mesh,
+            &format!("synth_S{}", i + 1),
+            10,
+            20 + i as u64,
+        );
     }
 }
 
@@ -153,7 +168,10 @@ fn target_behind_a_wall_is_reached_around_it() {
     let off = ExactSolver::new(mesh).with_goal_pruning(false);
     for solver in [&on, &off] {
         let d = solver.distance(&a, &b).unwrap();
-        assert!((d - 14.0).abs() <= 1e-9, "around the wall: {d} mm, expected 14");
+        assert!(
+            (d - 14.0).abs() <= 1e-9,
+            "around the wall: {d} mm, expected 14"
+        );
         let p = gnathos_geodesic::path::path(solver, &a, &b).unwrap();
         assert!((p.length - 14.0).abs() <= 1e-9, "path {} mm", p.length);
         // The path really goes over the wall's top (y = 8).
@@ -167,7 +185,11 @@ fn target_behind_a_wall_is_reached_around_it() {
             .faces()
             .iter()
             .position(|f| {
-                let c = f.iter().map(|&v| mesh.positions()[v as usize].coords).sum::<nalgebra::Vector3<f64>>() / 3.0;
+                let c = f
+                    .iter()
+                    .map(|&v| mesh.positions()[v as usize].coords)
+                    .sum::<nalgebra::Vector3<f64>>()
+                    / 3.0;
                 (c.x - 7.2).abs() < 0.25 && (c.y - 1.2).abs() < 0.25
             })
             .unwrap() as u32,
@@ -179,7 +201,11 @@ fn target_behind_a_wall_is_reached_around_it() {
     for (p, q) in x.iter().zip(&y) {
         assert!(rel(*p, *q) <= 1e-12, "{p} vs {q}");
     }
-    assert!((x[3] - (1.0f64 + 16.0).sqrt()).abs() <= 1e-9, "in front: {}", x[3]);
+    assert!(
+        (x[3] - (1.0f64 + 16.0).sqrt()).abs() <= 1e-9,
+        "in front: {}",
+        x[3]
+    );
     let to9 = (2.5f64.powi(2) + 36.0).sqrt() + 1.0 + (3.5f64.powi(2) + 7.5f64.powi(2)).sqrt();
     assert!((x[1] - to9).abs() <= 1e-9, "(9, 0.5): {} vs {to9}", x[1]);
 }

@@ -572,12 +572,8 @@ impl Workspace {
                 m = m.max(v);
                 let t = &self.targets[i];
                 let bound = v.min(t.upper);
-                self.goal.push([
-                    t.pos[0],
-                    t.pos[1],
-                    t.pos[2],
-                    bound + GOAL_REL * bound.abs(),
-                ]);
+                self.goal
+                    .push([t.pos[0], t.pos[1], t.pos[2], bound + GOAL_REL * bound.abs()]);
                 k += 1;
             }
         }

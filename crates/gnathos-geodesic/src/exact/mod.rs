@@ -192,7 +192,15 @@ impl<'m> ExactSolver<'m> {
         Ok(WORKSPACE.with(|ws| {
             let mut ws = ws.borrow_mut();
             ws.set_targets(&self.geo, Vec::new());
-            ws.run(&self.geo, &self.mesh, &src, false, false, f64::INFINITY, false);
+            ws.run(
+                &self.geo,
+                &self.mesh,
+                &src,
+                false,
+                false,
+                f64::INFINITY,
+                false,
+            );
             let stats = PropagationStats {
                 windows_created: ws.created,
                 windows_propagated: ws.propagated,
@@ -331,7 +339,15 @@ impl<'m> ExactSolver<'m> {
     pub fn field(&self, sources: &[SurfacePoint]) -> Result<ExactField<'_, 'm>, GeodesicError> {
         let src = self.sources(sources)?;
         let mut ws = Workspace::default();
-        ws.run(&self.geo, &self.mesh, &src, false, true, f64::INFINITY, false);
+        ws.run(
+            &self.geo,
+            &self.mesh,
+            &src,
+            false,
+            true,
+            f64::INFINITY,
+            false,
+        );
         Ok(ExactField::new(self, src, ws))
     }
 

@@ -16,8 +16,6 @@
 //! copies of one model read identically. `SPACE=` and `UNITS=` tokens in the binary header
 //! or the `solid` line are read.
 
-use std::collections::HashMap;
-use std::hash::{BuildHasherDefault, Hasher};
 use std::path::Path;
 
 use gnathos_mesh::nalgebra::Point3;
@@ -62,16 +60,40 @@ pub fn read(bytes: &[u8], source: &Path) -> Result<MeshFile, ReadError> {
             ReadErrorKind::Empty,
         ));
     }
-    let (corners, mut info, end) = if looks_binary(bytes) {
-        read_binary(bytes, source)?
+    // Binary corners are welded straight from the file's bytes (no copy of 12 bytes per
+    // corner); ASCII corners are parsed into a list first.
+    let mut ascii = Vec::new();
+    let (corner_count, mut info, end, binary) = if looks_binary(bytes) {
+        let (triangles, info, end) = read_binary(bytes, source)?;
+        (
+            3 * triangles,
+            info,
+            end,
+            Some(bytes[84..84 + 50 * triangles].as_chunks::<50>().0),
+        )
     } else {
-        read_ascii(bytes, source)?
+        let (corners, info, end) = read_ascii(bytes, source)?;
+        ascii = corners;
+        (ascii.len(), info, end, None)
     };
-    let faces_n = corners.len() / 3;
-    info.raw_vertex_count = corners.len();
-    info.raw_face_count = faces_n;
-    let (positions, faces) = weld_exact(&corners);
-    info.welded_vertices = corners.len() - positions.len();
+    info.raw_vertex_count = corner_count;
+    info.raw_face_count = corner_count / 3;
+    if corner_count > u32::MAX as usize {
+        return Err(ReadError::new(
+            source,
+            end,
+            ReadErrorKind::TooManyVertices {
+                count: corner_count as u64,
+            },
+        ));
+    }
+    let (positions, faces) = match binary {
+        Some(records) => weld_exact(records.len(), |t| binary_triangle(&records[t])),
+        None => weld_exact(corner_count / 3, |t| {
+            [ascii[3 * t], ascii[3 * t + 1], ascii[3 * t + 2]]
+        }),
+    };
+    info.welded_vertices = corner_count - positions.len();
     finish(
         positions,
         faces,
@@ -84,9 +106,22 @@ pub fn read(bytes: &[u8], source: &Path) -> Result<MeshFile, ReadError> {
     )
 }
 
-type Corners = Vec<Point3<f64>>;
+/// The three corners of a 50-byte binary triangle record (normal at 0, corners at 12, 24,
+/// 36, attribute at 48).
+#[inline]
+fn binary_triangle(record: &[u8; 50]) -> [[f32; 3]; 3] {
+    let f = |i: usize| f32::from_le_bytes([record[i], record[i + 1], record[i + 2], record[i + 3]]);
+    [
+        [f(12), f(16), f(20)],
+        [f(24), f(28), f(32)],
+        [f(36), f(40), f(44)],
+    ]
+}
 
-fn read_binary(bytes: &[u8], source: &Path) -> Result<(Corners, ReadInfo, Location), ReadError> {
+type Corners = Vec<[f32; 3]>;
+
+/// Checks a binary STL (header, count, finite corners); returns its triangle count.
+fn read_binary(bytes: &[u8], source: &Path) -> Result<(usize, ReadInfo, Location), ReadError> {
     let err = |at: usize, kind| ReadError::new(source, Location::Byte(at as u64), kind);
     if bytes.len() < 84 {
         return Err(err(
@@ -124,26 +159,18 @@ fn read_binary(bytes: &[u8], source: &Path) -> Result<(Corners, ReadInfo, Locati
             },
         ));
     }
-    let mut corners = Vec::with_capacity(3 * n);
-    let data = &bytes[84..84 + 50 * n];
-    for (t, rec) in data.chunks_exact(50).enumerate() {
-        for c in 0..3 {
-            let o = 12 + 12 * c;
-            let f = |k: usize| {
-                let i = o + 4 * k;
-                f32::from_le_bytes([rec[i], rec[i + 1], rec[i + 2], rec[i + 3]])
-            };
-            let (x, y, z) = (f(0), f(1), f(2));
-            if !(x.is_finite() && y.is_finite() && z.is_finite()) {
+    let records = bytes[84..84 + 50 * n].as_chunks::<50>().0;
+    for (t, record) in records.iter().enumerate() {
+        for (k, p) in binary_triangle(record).iter().enumerate() {
+            if !p.iter().all(|x| x.is_finite()) {
                 return Err(err(
-                    84 + 50 * t + o,
-                    ReadErrorKind::NonFiniteCoordinate { vertex: 3 * t + c },
+                    84 + 50 * t + 12 + 12 * k,
+                    ReadErrorKind::NonFiniteCoordinate { vertex: 3 * t + k },
                 ));
             }
-            corners.push(Point3::new(x as f64, y as f64, z as f64));
         }
     }
-    Ok((corners, info, Location::Byte(bytes.len() as u64)))
+    Ok((n, info, Location::Byte(bytes.len() as u64)))
 }
 
 fn read_ascii(bytes: &[u8], source: &Path) -> Result<(Corners, ReadInfo, Location), ReadError> {
@@ -164,7 +191,7 @@ fn read_ascii(bytes: &[u8], source: &Path) -> Result<(Corners, ReadInfo, Locatio
             }
             tk.expect_word("outer")?;
             tk.expect_word("loop")?;
-            let mut poly: Vec<Point3<f64>> = Vec::with_capacity(3);
+            let mut poly: Vec<[f32; 3]> = Vec::with_capacity(3);
             loop {
                 let w = tk.expect_any("'vertex' or 'endloop'")?;
                 if w.eq_ignore_ascii_case("endloop") {
@@ -186,7 +213,8 @@ fn read_ascii(bytes: &[u8], source: &Path) -> Result<(Corners, ReadInfo, Locatio
                         vertex: corners.len() + poly.len(),
                     }));
                 }
-                poly.push(Point3::new(xyz[0], xyz[1], xyz[2]));
+                // parse_f32 returns f32 values (widened), so narrowing back is exact.
+                poly.push([xyz[0] as f32, xyz[1] as f32, xyz[2] as f32]);
             }
             if poly.len() < 3 {
                 return Err(tk.err(ReadErrorKind::FaceTooSmall {
@@ -216,77 +244,198 @@ fn read_ascii(bytes: &[u8], source: &Path) -> Result<(Corners, ReadInfo, Locatio
     Ok((corners, info, end))
 }
 
-/// A fast hasher for bit-pattern keys: FxHash's multiply-rotate per 8-byte word and a
-/// murmur3 `fmix64` finish, so that the zero low mantissa bits of f32-valued coordinates
-/// still spread over the table.
-#[derive(Default)]
-struct FxHasher(u64);
-
-impl FxHasher {
-    #[inline]
-    fn add(&mut self, i: u64) {
-        self.0 = (self.0.rotate_left(5) ^ i).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+/// The weld key of one f32 coordinate: its bit pattern, with −0.0 mapped to +0.0's (so the
+/// two zeros weld). Equal keys are equal bit patterns, so NaNs weld only with identical NaNs
+/// (the readers reject non-finite corners before welding anyway).
+#[inline]
+fn coordinate_key(x: f32) -> u32 {
+    if x == 0.0 {
+        0
+    } else {
+        x.to_bits()
     }
 }
 
-impl Hasher for FxHasher {
-    #[inline]
-    fn finish(&self) -> u64 {
-        let mut h = self.0;
-        h ^= h >> 33;
-        h = h.wrapping_mul(0xff51_afd7_ed55_8ccd);
-        h ^= h >> 33;
-        h = h.wrapping_mul(0xc4ce_b9fe_1a85_ec53);
-        h ^ (h >> 33)
-    }
-    #[inline]
-    fn write(&mut self, bytes: &[u8]) {
-        let mut chunks = bytes.chunks_exact(8);
-        for c in &mut chunks {
-            self.add(u64::from_le_bytes([
-                c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7],
-            ]));
-        }
-        let rest = chunks.remainder();
-        if !rest.is_empty() {
-            let mut w = [0u8; 8];
-            w[..rest.len()].copy_from_slice(rest);
-            self.add(u64::from_le_bytes(w));
-        }
-    }
-    #[inline]
-    fn write_u64(&mut self, i: u64) {
-        self.add(i);
-    }
-    #[inline]
-    fn write_usize(&mut self, i: usize) {
-        self.add(i as u64);
+/// The 96-bit weld key of a corner above its 32-bit corner index: sorting these groups equal
+/// positions together, first occurrence first.
+#[inline]
+fn keyed_corner(p: &[f32; 3], corner: u32) -> u128 {
+    (u128::from(coordinate_key(p[0])) << 96)
+        | (u128::from(coordinate_key(p[1])) << 64)
+        | (u128::from(coordinate_key(p[2])) << 32)
+        | u128::from(corner)
+}
+
+/// Which bucket (of `1 << bits`) a keyed corner goes to: a murmur3 `fmix64` of the key, so
+/// the buckets fill evenly even though f32-valued coordinates share their high bits.
+#[inline]
+fn bucket_of(keyed: u128, bits: u32) -> usize {
+    let key = keyed >> 32;
+    let mut h = (key as u64) ^ ((key >> 64) as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15);
+    h ^= h >> 33;
+    h = h.wrapping_mul(0xff51_afd7_ed55_8ccd);
+    h ^= h >> 33;
+    h = h.wrapping_mul(0xc4ce_b9fe_1a85_ec53);
+    h ^= h >> 33;
+    if bits == 0 {
+        0
+    } else {
+        (h >> (64 - bits)) as usize
     }
 }
 
-/// Welds exactly equal corners (−0.0 = +0.0), first occurrence first; corners are taken
-/// three at a time as triangles and must be f32 values (as STL stores them). Same result as `TriMesh::weld_vertices(0.0)` on the
-/// unwelded mesh.
-pub(crate) fn weld_exact(corners: &[Point3<f64>]) -> (Vec<Point3<f64>>, Vec<[u32; 3]>) {
-    // Every STL coordinate came from an f32, so the f32 bit pattern is an exact key and
-    // makes the table half the size of one keyed on f64 bits (fewer cache misses).
-    let key = |x: f64| if x == 0.0 { 0u32 } else { (x as f32).to_bits() };
-    let mut map: HashMap<[u32; 3], u32, BuildHasherDefault<FxHasher>> =
-        HashMap::with_capacity_and_hasher(corners.len() / 5 + 16, Default::default());
-    let mut positions = Vec::with_capacity(corners.len() / 5 + 16);
-    let mut faces = Vec::with_capacity(corners.len() / 3);
-    for tri in corners.chunks_exact(3) {
-        let mut f = [0u32; 3];
-        for (slot, p) in f.iter_mut().zip(tri) {
-            let next = positions.len() as u32;
-            *slot = *map
-                .entry([key(p.x), key(p.y), key(p.z)])
-                .or_insert_with(|| {
-                    positions.push(*p);
-                    next
-                });
+/// The keyed corners of the triangles in `range` in bucket order, and where each of the
+/// `1 << bits` buckets starts (a counting sort: count, then place; the keys are recomputed
+/// rather than stored).
+#[inline(never)]
+fn bucket_chunk(
+    range: std::ops::Range<usize>,
+    triangle: &(impl Fn(usize) -> Triangle + Sync),
+    bits: u32,
+) -> (Vec<u128>, Vec<u32>) {
+    let buckets = 1usize << bits;
+    let keyed = |t: usize| {
+        let tri = triangle(t);
+        let c = 3 * t as u32;
+        [
+            keyed_corner(&tri[0], c),
+            keyed_corner(&tri[1], c + 1),
+            keyed_corner(&tri[2], c + 2),
+        ]
+    };
+    let mut start = vec![0u32; buckets + 1];
+    for t in range.clone() {
+        for k in keyed(t) {
+            start[bucket_of(k, bits) + 1] += 1;
         }
-        faces.push(f);
+    }
+    for b in 0..buckets {
+        start[b + 1] += start[b];
+    }
+    let mut fill = start.clone();
+    let mut sorted = vec![0u128; 3 * range.len()];
+    for t in range {
+        for k in keyed(t) {
+            let slot = &mut fill[bucket_of(k, bits)];
+            sorted[*slot as usize] = k;
+            *slot += 1;
+        }
+    }
+    (sorted, start)
+}
+
+/// For the buckets in `range`: gathers each bucket from every chunk, sorts it by (key,
+/// corner) and stores each corner's first corner with the same key in `first`.
+#[inline(never)]
+fn first_corners(
+    chunks: &[(Vec<u128>, Vec<u32>)],
+    range: std::ops::Range<usize>,
+    first: &[std::sync::atomic::AtomicU32],
+) {
+    let mut group: Vec<u128> = Vec::with_capacity(4096);
+    for b in range {
+        group.clear();
+        for (sorted, start) in chunks {
+            group.extend_from_slice(&sorted[start[b] as usize..start[b + 1] as usize]);
+        }
+        group.sort_unstable();
+        let mut lead = 0u32;
+        let mut lead_key = None;
+        for &k in &group {
+            let (key, corner) = (k >> 32, k as u32);
+            if lead_key != Some(key) {
+                lead_key = Some(key);
+                lead = corner;
+            }
+            first[corner as usize].store(lead, std::sync::atomic::Ordering::Relaxed);
+        }
+    }
+}
+
+/// A triangle's three corners.
+type Triangle = [[f32; 3]; 3];
+
+/// Welds exactly equal corners (−0.0 = +0.0), first occurrence first, of `triangles`
+/// triangles given by `triangle(t)` (corner `3t + k` is its `k`-th corner). Same result as
+/// `TriMesh::weld_vertices(0.0)` on the unwelded mesh: vertex `i` is the `i`-th distinct
+/// position in corner order, keeping the coordinates (and the sign of zeros) of its first
+/// corner. Needs fewer than 2³² corners.
+///
+/// Sort-based, in parallel, instead of a hash table (whose random probes of a table larger
+/// than the caches cost ~100 ns a corner on 24 M corners): each chunk of triangles buckets
+/// its corners by a hash of their key (a counting sort into a few thousand buckets, so the
+/// scatter stays cache-friendly), each bucket — about two thousand corners gathered from all
+/// chunks — is sorted by (key, corner index) inside the cache, and every corner learns the
+/// first corner of its group; one ordered pass then numbers the groups by first occurrence.
+pub(crate) fn weld_exact(
+    triangles: usize,
+    triangle: impl Fn(usize) -> Triangle + Sync,
+) -> (Vec<Point3<f64>>, Vec<[u32; 3]>) {
+    use rayon::prelude::*;
+    use std::sync::atomic::AtomicU32;
+    let n = 3 * triangles;
+    assert!(
+        n <= u32::MAX as usize,
+        "weld_exact: more than 2^32 - 1 corners"
+    );
+    let bits = (n / 2048).max(1).ilog2().min(16);
+    let buckets = 1usize << bits;
+    let chunk_len = triangles
+        .div_ceil(rayon::current_num_threads().max(1) * 2)
+        .max(1 << 14);
+    // Per chunk: its keyed corners ordered by bucket, and where each bucket starts.
+    let chunks: Vec<(Vec<u128>, Vec<u32>)> = (0..triangles.div_ceil(chunk_len))
+        .into_par_iter()
+        .map(|ci| {
+            let range = ci * chunk_len..(ci * chunk_len + chunk_len).min(triangles);
+            bucket_chunk(range, &triangle, bits)
+        })
+        .collect();
+    // first[c]: the first corner with c's position. Each corner is written by exactly one
+    // bucket; relaxed atomics make the parallel scatter safe at the cost of plain stores.
+    let first: Vec<AtomicU32> = (0..n).map(|_| AtomicU32::new(0)).collect();
+    let per_task = (buckets / (rayon::current_num_threads().max(1) * 8)).max(1);
+    (0..buckets.div_ceil(per_task))
+        .into_par_iter()
+        .for_each(|task| {
+            let range = task * per_task..((task + 1) * per_task).min(buckets);
+            first_corners(&chunks, range, &first);
+        });
+    drop(chunks);
+    number_vertices(
+        &triangle,
+        first.into_iter().map(AtomicU32::into_inner).collect(),
+    )
+}
+
+/// In corner order, the first corner of a position numbers a new vertex; a later corner
+/// takes its first corner's number (already assigned, as `first[c] <= c`).
+#[inline(never)]
+fn number_vertices(
+    triangle: &impl Fn(usize) -> Triangle,
+    mut id: Vec<u32>,
+) -> (Vec<Point3<f64>>, Vec<[u32; 3]>) {
+    let mut positions = Vec::new();
+    let mut faces = Vec::with_capacity(id.len() / 3);
+    for t in 0..id.len() / 3 {
+        let mut face = [0u32; 3];
+        for (k, slot) in face.iter_mut().enumerate() {
+            let c = 3 * t + k;
+            let f = id[c] as usize;
+            *slot = if f == c {
+                let p = triangle(t)[k];
+                positions.push(Point3::new(
+                    f64::from(p[0]),
+                    f64::from(p[1]),
+                    f64::from(p[2]),
+                ));
+                (positions.len() - 1) as u32
+            } else {
+                id[f]
+            };
+            id[c] = *slot;
+        }
+        faces.push(face);
     }
     (positions, faces)
 }
@@ -371,4 +520,97 @@ pub fn encode(mesh: &TriMesh, opts: &WriteOptions) -> Result<Vec<u8>, WriteError
         out.extend_from_slice(&[0, 0]);
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::BTreeMap;
+
+    /// The welding rule written the slow, obvious way: an ordered map from the three
+    /// coordinates' bit patterns (zeros of either sign as one) to the first vertex number.
+    fn weld_reference(corners: &[[f32; 3]]) -> (Vec<Point3<f64>>, Vec<[u32; 3]>) {
+        let bits = |x: f32| if x == 0.0 { 0 } else { x.to_bits() };
+        let mut seen: BTreeMap<[u32; 3], u32> = BTreeMap::new();
+        let mut positions = Vec::new();
+        let mut ids = Vec::new();
+        for p in corners {
+            let id = *seen
+                .entry([bits(p[0]), bits(p[1]), bits(p[2])])
+                .or_insert_with(|| {
+                    positions.push(Point3::new(p[0] as f64, p[1] as f64, p[2] as f64));
+                    positions.len() as u32 - 1
+                });
+            ids.push(id);
+        }
+        let faces = ids.chunks_exact(3).map(|f| [f[0], f[1], f[2]]).collect();
+        (positions, faces)
+    }
+
+    /// Corner soups with many repeats, both zeros, NaNs of two payloads and infinities.
+    fn soup(corners: usize, distinct: u64, seed: u64) -> Vec<[f32; 3]> {
+        let mut state = seed;
+        let mut next = move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            state >> 33
+        };
+        let special = [
+            0.0f32,
+            -0.0,
+            f32::NAN,
+            f32::from_bits(0x7fc0_0001),
+            f32::INFINITY,
+            1.0,
+        ];
+        (0..corners)
+            .map(|_| {
+                let mut c = [0f32; 3];
+                for x in &mut c {
+                    let r = next();
+                    *x = if r % 7 == 0 {
+                        special[(r / 7 % special.len() as u64) as usize]
+                    } else {
+                        (next() % distinct) as f32 * 0.25 - 3.0
+                    };
+                }
+                c
+            })
+            .collect()
+    }
+
+    fn same_bits(a: &[Point3<f64>], b: &[Point3<f64>]) -> bool {
+        a.len() == b.len()
+            && a.iter()
+                .zip(b)
+                .all(|(p, q)| (0..3).all(|k| p[k].to_bits() == q[k].to_bits()))
+    }
+
+    #[test]
+    fn sort_weld_equals_the_ordered_map_weld() {
+        for (corners, distinct, seed) in [
+            (3, 2, 1),
+            (30, 2, 2),
+            (3 * 1000, 5, 3),
+            (3 * 20_000, 40, 4),
+            (3 * 200_000, 60, 5),
+            (3 * 200_000, 1 << 20, 6),
+        ] {
+            let s = soup(corners, distinct, seed);
+            let (p, f) = weld_exact(s.len() / 3, |t| [s[3 * t], s[3 * t + 1], s[3 * t + 2]]);
+            let (rp, rf) = weld_reference(&s);
+            assert!(same_bits(&p, &rp), "positions differ for {corners} corners");
+            assert_eq!(f, rf, "faces differ for {corners} corners");
+        }
+    }
+
+    #[test]
+    fn first_zero_sign_is_kept_and_zeros_weld() {
+        let s = [[-0.0, 0.0, 1.0], [0.0, -0.0, 1.0], [2.0, 0.0, 0.0]];
+        let (p, f) = weld_exact(s.len() / 3, |t| [s[3 * t], s[3 * t + 1], s[3 * t + 2]]);
+        assert_eq!(f, vec![[0, 0, 1]]);
+        assert_eq!(p[0].x.to_bits(), (-0.0f64).to_bits());
+        assert_eq!(p[0].y.to_bits(), 0.0f64.to_bits());
+    }
 }

@@ -239,13 +239,16 @@ def validate(
     icp: bool = False,
     landmarks: str = "consensus",
     registration: str = "paper",
+    allow_missing: bool = False,
     out: Optional[PathType] = None,
     progress: Optional[ProgressCallback] = None,
 ) -> Dict[str, Any]:
     """What ``gnathos validate --json`` prints: schema, rows, summary, best, warnings.
 
     ``registration``: ``paper`` (chin-axis protocol), ``fit`` (each method's own pose) or
-    ``icp``.
+    ``icp``. ``allow_missing`` (``--allow-missing``): the study's files may lack scheme ids;
+    each pair x method uses what both specimens have and lists the rest in its row's
+    ``left_out`` (``what``, ``reason``); without it an absent id raises, naming the file.
 
     >>> v = validate("class/study.toml", methods=["uniform", "tps"])
     """

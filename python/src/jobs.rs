@@ -386,9 +386,10 @@ pub fn study<'py>(
 /// ``gnathos validate --json`` prints (with its ``schema``): ``rows`` (one per pair × method:
 /// max, mean, sd, rms, within_tolerance, fre, tre, loo_tre, hausdorff, scale, ...),
 /// ``summary`` (per method), ``best``, ``warnings``. With ``out`` the four tables are written
-/// there. ``landmarks``: consensus or truth.
+/// there. ``landmarks``: consensus or truth. ``allow_missing``: partial landmark sets (each
+/// row's ``left_out`` lists what that pair × method could not use).
 #[pyfunction]
-#[pyo3(signature = (manifest, *, methods = None, tolerance = 3.0, icp = false, landmarks = "consensus", registration = "paper", out = None, progress = None))]
+#[pyo3(signature = (manifest, *, methods = None, tolerance = 3.0, icp = false, landmarks = "consensus", registration = "paper", allow_missing = false, out = None, progress = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn validate<'py>(
     py: Python<'py>,
@@ -398,6 +399,7 @@ pub fn validate<'py>(
     icp: bool,
     landmarks: &str,
     registration: &str,
+    allow_missing: bool,
     out: Option<PathBuf>,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
@@ -416,6 +418,7 @@ pub fn validate<'py>(
     }
     options.tolerance = tolerance;
     options.icp = icp;
+    options.allow_missing = allow_missing;
     options.registration = Registration::from_name(registration).ok_or_else(|| {
         input(
             py,

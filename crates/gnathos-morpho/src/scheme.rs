@@ -240,7 +240,7 @@ impl SetProblem {
             ),
             SetProblem::Absent { id } => (
                 None,
-                format!("id {id} is absent (mark it missing in the file, or, for measure and landmarks check, allow missing landmarks with --allow-missing to measure without it; a study manifest's files need every scheme id, placed or marked missing)"),
+                format!("id {id} is absent (mark it missing in the file, or allow missing landmarks with --allow-missing — measure, landmarks check, validate — to go on without it; `gnathos study` needs every scheme id in a manifest's files, placed or marked missing)"),
             ),
             SetProblem::Positional {
                 landmarks,

@@ -138,9 +138,10 @@ pub fn run(options: &DemoOptions, progress: &dyn Progress) -> Result<DemoReport>
         icp: false,
         landmarks: LandmarkSource::Consensus,
         registration: validate::Registration::Paper,
+        allow_missing: false,
     };
     let validation_dir = out.join("validation");
-    let (specimens, _pair) = validate::load_specimens(&vopts)?;
+    let (specimens, pair) = validate::load_specimens(&vopts)?;
     let (s1, s2) = (&specimens[0], &specimens[1]);
     let scaling_dir = out.join("scaling");
     std::fs::create_dir_all(&scaling_dir)
@@ -153,7 +154,7 @@ pub fn run(options: &DemoOptions, progress: &dyn Progress) -> Result<DemoReport>
             row,
             moved,
             comparison: cmp,
-        } = validate::validate_pair_full(s1, s2, m, &vopts)
+        } = validate::validate_pair_full(s1, s2, m, &pair, &vopts)
             .with_context(|| format!("scaling S1 to S2 by {}", m.name()))?;
         let values: Vec<f64> = cmp.a_to_b.values.iter().map(|v| v.abs()).collect();
         let max = cmp.a_to_b.stats.max;
@@ -177,7 +178,7 @@ pub fn run(options: &DemoOptions, progress: &dyn Progress) -> Result<DemoReport>
 
     // 4. Validation over every ordered pair.
     stage("validation: every ordered pair x every method");
-    let rows = validate::validate_specimens(&specimens, &vopts, &NoProgress);
+    let rows = validate::validate_specimens(&specimens, &pair, &vopts, &NoProgress);
     let summary = validate::summarise(&rows, &vopts.methods);
     std::fs::create_dir_all(&validation_dir)
         .map_err(|e| PipelineError::io("cannot create", &validation_dir, &e))?;

@@ -99,39 +99,111 @@ pub fn parse_pair(text: &str) -> Result<[String; 2]> {
 }
 
 /// Geodesic (exact) reference length of `pair` on `mesh`: the pair itself when both ids are
-/// snapped, else the mean over the sides L and R of the side-suffixed ids.
+/// snapped, else the mean over the sides L and R of the side-suffixed ids
+/// ([`ReferenceLengths::combined`] of [`reference_lengths`]).
 pub fn reference_length(
     mesh: &TriMesh,
     snapped: &Snapped,
     pair: &[String; 2],
     context: &str,
 ) -> Result<f64> {
+    reference_lengths(mesh, snapped, pair, context)?
+        .combined()
+        .or_input(|| {
+            format!(
+                "{context}: reference pair {},{} not found among the landmarks (nor with L/R suffixes); choose another with --reference-pair",
+                pair[0], pair[1]
+            )
+        })
+}
+
+/// The geodesic lengths of a reference pair on one specimen: the pair itself when both ids
+/// are placed (`direct`; the sides are then not measured), else each side's (`sides[0]` L,
+/// `sides[1]` R; an id without the suffix stands for both sides, e.g. 1 in (1, 7L)).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ReferenceLengths {
+    /// The pair's own length, mm, when both ids are placed.
+    pub direct: Option<f64>,
+    /// L and R: the side-suffixed pair's length, mm, when both its landmarks are placed.
+    pub sides: [Option<f64>; 2],
+}
+
+/// The sides of [`ReferenceLengths::sides`], in order.
+pub const REFERENCE_SIDES: [&str; 2] = ["L", "R"];
+
+impl ReferenceLengths {
+    /// The reference length: `direct`, else the mean of the sides measured (None: nothing).
+    pub fn combined(&self) -> Option<f64> {
+        self.direct
+            .or_else(|| Self::mean(self.sides.iter().flatten()))
+    }
+
+    fn mean<'a>(values: impl Iterator<Item = &'a f64>) -> Option<f64> {
+        let (mut sum, mut n) = (0.0, 0usize);
+        for v in values {
+            sum += v;
+            n += 1;
+        }
+        (n > 0).then(|| sum / n as f64)
+    }
+
+    /// The reference lengths of a pair of specimens (`self` the source, `other` the
+    /// target), like with like: both `direct` when both have it; else, when the two specimens
+    /// have different sides measured, each one's mean over the sides **both** have (a side
+    /// one of them lacks is left out of both, so a one-sided jaw is compared side for side);
+    /// otherwise each one's [`combined`](Self::combined) length.
+    pub fn paired_with(&self, other: &ReferenceLengths) -> (Option<f64>, Option<f64>) {
+        if let (Some(a), Some(b)) = (self.direct, other.direct) {
+            return (Some(a), Some(b));
+        }
+        let common: Vec<usize> = (0..2)
+            .filter(|&k| self.sides[k].is_some() && other.sides[k].is_some())
+            .collect();
+        let same_sides = (0..2).all(|k| self.sides[k].is_some() == other.sides[k].is_some());
+        if common.is_empty() || same_sides || self.direct.is_some() || other.direct.is_some() {
+            return (self.combined(), other.combined());
+        }
+        let pick =
+            |r: &ReferenceLengths| Self::mean(common.iter().filter_map(|&k| r.sides[k].as_ref()));
+        (pick(self), pick(other))
+    }
+}
+
+/// The geodesic (exact) [`ReferenceLengths`] of `pair` on `mesh` (nothing measured when
+/// neither the pair nor a side of it is snapped: every field None).
+pub fn reference_lengths(
+    mesh: &TriMesh,
+    snapped: &Snapped,
+    pair: &[String; 2],
+    context: &str,
+) -> Result<ReferenceLengths> {
     let get = |id: &str| snapped.surface_point(id);
-    let mut pairs = Vec::new();
+    let mut wanted = Vec::new();
     if let (Some(a), Some(b)) = (get(&pair[0]), get(&pair[1])) {
-        pairs.push((a, b));
+        wanted.push((None, a, b));
     } else {
-        for side in ["L", "R"] {
+        for (k, side) in REFERENCE_SIDES.iter().enumerate() {
             let ida = |id: &str| get(id).or_else(|| get(&format!("{id}{side}")));
             if let (Some(a), Some(b)) = (ida(&pair[0]), ida(&pair[1])) {
-                pairs.push((a, b));
+                wanted.push((Some(k), a, b));
             }
         }
     }
-    if pairs.is_empty() {
-        return Err(PipelineError::input(format!(
-            "{context}: reference pair {},{} not found among the landmarks (nor with L/R suffixes); choose another with --reference-pair",
-            pair[0], pair[1]
-        )));
+    let mut out = ReferenceLengths::default();
+    if wanted.is_empty() {
+        return Ok(out);
     }
     let solver = ExactSolver::new(mesh);
-    let mut sum = 0.0;
-    for (a, b) in &pairs {
-        sum += solver
+    for (side, a, b) in &wanted {
+        let d = solver
             .distance(a, b)
             .with_context(|| format!("{context}: geodesic reference length"))?;
+        match side {
+            None => out.direct = Some(d),
+            Some(k) => out.sides[*k] = Some(d),
+        }
     }
-    Ok(sum / pairs.len() as f64)
+    Ok(out)
 }
 
 /// Straight-line length of `pair` in `set`: the pair itself when both ids are placed, else
@@ -250,7 +322,7 @@ pub fn landmark_rms(a: &LandmarkSet, b: &LandmarkSet) -> Option<f64> {
 
 /// A landmark, pair or direction a scaling could not use because a set lacks a landmark
 /// (listed in `--json` as `left_out`; refused unless `--allow-missing`).
-#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, serde::Deserialize)]
 pub struct LeftOut {
     /// What was left out: `landmark 7R`, `reference pair (1, 7R)`, `masseter side 7L→13L`.
     pub what: String,

@@ -225,6 +225,9 @@ pub struct ValidateBody {
     pub landmarks: String,
     /// Registration: `paper`, `fit` or `icp`.
     pub registration: String,
+    /// Partial landmark sets allowed (`--allow-missing`; absent from older part files: false).
+    #[serde(default)]
+    pub allow_missing: bool,
     /// The reference pair of uniform scaling.
     pub reference_pair: [String; 2],
     /// Every pair × method of the slice, in work-list order.
@@ -639,6 +642,7 @@ fn merge_validate(parts: Vec<(PathBuf, Part)>, out: &Path) -> Result<ValidationR
                             format!("unknown registration '{}'", body.registration),
                         )
                     })?,
+                allow_missing: body.allow_missing,
             };
             options = Some((o, body.reference_pair.clone()));
         }

@@ -26,12 +26,19 @@ use crate::shard::{PartKind, Shard, ShardReport};
 /// against the scheme. Every problem is listed in one error.
 pub fn load(checked: CheckedManifest) -> Result<LoadedStudy> {
     let n = checked.manifest.specimens.len();
-    load_some(checked, &|i| i < n)
+    load_some(checked, &|i| i < n, false)
 }
 
 /// [`load`] for the specimens `wanted` selects (by manifest index); the others keep no
 /// observations. A shard of `gnathos validate` reads only the specimens its pairs need.
-pub fn load_some(checked: CheckedManifest, wanted: &dyn Fn(usize) -> bool) -> Result<LoadedStudy> {
+/// `allow_missing` (`--allow-missing`): a file may lack scheme ids (absent = not placed; the
+/// set then simply has no such landmark); otherwise every absent id is a problem, all listed
+/// in one error naming the specimen, observer, session and file.
+pub fn load_some(
+    checked: CheckedManifest,
+    wanted: &dyn Fn(usize) -> bool,
+    allow_missing: bool,
+) -> Result<LoadedStudy> {
     let mut problems = Vec::new();
     let mut specimens = Vec::new();
     for (index, s) in checked.manifest.specimens.iter().enumerate() {
@@ -45,7 +52,7 @@ pub fn load_some(checked: CheckedManifest, wanted: &dyn Fn(usize) -> bool) -> Re
                 },
                 convert_to: Some((checked.frame, checked.units)),
                 check: CheckOptions {
-                    allow_missing: false,
+                    allow_missing,
                     ids_in_scheme_order: o
                         .ids_in_scheme_order
                         .unwrap_or(checked.manifest.ids_in_scheme_order),

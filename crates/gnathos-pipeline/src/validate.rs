@@ -26,7 +26,9 @@ use crate::error::{PipelineError, Result};
 use crate::inputs::{load_landmarks, load_mesh, snap, LoadOptions, Positional, SetChoice, Snapped};
 use crate::progress::Progress;
 use crate::register::{register_chin_axis, Registered};
-use crate::scale::{reference_length, scale_with, ScaleJob, ScaleMethod};
+use crate::scale::{
+    left_out, reference_lengths, scale_with, LeftOut, ReferenceLengths, ScaleJob, ScaleMethod,
+};
 use crate::shard::{PartKind, Shard, ShardReport};
 
 /// Which landmarks stand for each specimen.
@@ -103,6 +105,11 @@ pub struct ValidateOptions {
     pub landmarks: LandmarkSource,
     /// Registration before the comparison ([`Registration`]); `icp: true` overrides it.
     pub registration: Registration,
+    /// Partial landmark sets (`--allow-missing`): a study file may lack scheme ids, and each
+    /// pair × method uses what both specimens have (growth: a masseter side the source lacks
+    /// is left out), listing what it left out in [`Row::left_out`]. Without it an absent id
+    /// is an error (every one listed, naming the file and specimen).
+    pub allow_missing: bool,
 }
 
 impl ValidateOptions {
@@ -115,6 +122,7 @@ impl ValidateOptions {
             icp: false,
             landmarks: LandmarkSource::Consensus,
             registration: Registration::Paper,
+            allow_missing: false,
         }
     }
 
@@ -137,8 +145,12 @@ pub struct Specimen {
     pub mesh: TriMesh,
     /// Its landmarks, snapped.
     pub landmarks: Snapped,
-    /// Geodesic reference length (exact), mm, when the reference pair is placed.
+    /// Geodesic reference length (exact), mm, when the reference pair is placed (the mean
+    /// over the sides placed: [`ReferenceLengths::combined`] of `references`).
     pub reference: Option<f64>,
+    /// The reference pair's geodesic lengths per side: a pair of specimens with different
+    /// sides placed is compared over the sides both have ([`ReferenceLengths::paired_with`]).
+    pub references: ReferenceLengths,
     /// True size factor (synthetic classes' `parameters` file).
     pub size: Option<f64>,
 }
@@ -195,6 +207,13 @@ pub struct Row {
     pub chin_collinearity_deg: Option<f64>,
     /// Warnings (e.g. chin points too collinear for the chin-axis protocol).
     pub warnings: Vec<String>,
+    /// What this pair × method left out because one specimen lacks a landmark: every
+    /// landmark placed in one set only (not in the fit, FRE, TRE or LOO-TRE), then what the
+    /// method's scaling could not use ([`crate::scale::left_out`]: a reference-pair side, a
+    /// masseter side, the bigonial width). Empty for complete sets. (Absent from part files
+    /// written before it existed: read as empty.)
+    #[serde(default)]
+    pub left_out: Vec<LeftOut>,
 }
 
 /// Mean over pairs of one method.
@@ -280,14 +299,35 @@ fn size_of(path: &Path) -> Result<Option<f64>> {
     Ok(v.get("size").and_then(serde_json::Value::as_f64))
 }
 
-/// Scales, registers and compares one ordered pair by one method.
+/// Scales, registers and compares one ordered pair by one method (`reference_pair`: the
+/// study's, for uniform and growth).
 pub fn validate_pair(
     source: &Specimen,
     target: &Specimen,
     method: ScaleMethod,
+    reference_pair: &[String; 2],
     options: &ValidateOptions,
 ) -> Result<Row> {
-    validate_pair_full(source, target, method, options).map(|o| o.row)
+    validate_pair_full(source, target, method, reference_pair, options).map(|o| o.row)
+}
+
+/// What one pair × method leaves out ([`Row::left_out`]): every landmark placed in one set
+/// only, then what the method's scaling cannot use ([`left_out`]), each once.
+pub fn pair_left_out(
+    source: &Specimen,
+    target: &Specimen,
+    method: ScaleMethod,
+    reference_pair: &[String; 2],
+) -> Vec<LeftOut> {
+    let (s, t) = (&source.landmarks.set, &target.landmarks.set);
+    // The correspondence fits' list is exactly "every landmark placed in one set only".
+    let mut out = left_out(ScaleMethod::Similarity, s, Some(t), reference_pair);
+    for l in left_out(method, s, Some(t), reference_pair) {
+        if !out.contains(&l) {
+            out.push(l);
+        }
+    }
+    out
 }
 
 /// [`validate_pair`], also returning the moved source and the comparison.
@@ -295,18 +335,21 @@ pub fn validate_pair_full(
     source: &Specimen,
     target: &Specimen,
     method: ScaleMethod,
+    reference_pair: &[String; 2],
     options: &ValidateOptions,
 ) -> Result<PairOutcome> {
+    let (source_reference, target_reference) = source.references.paired_with(&target.references);
     let job = ScaleJob {
         mesh: &source.mesh,
         source: &source.landmarks,
         target: Some(&target.landmarks.set),
-        source_reference: source.reference,
-        target_reference: target.reference,
+        source_reference,
+        target_reference,
         third: ThirdDirection::GeometricMean,
         tps_lambda: 0.0,
-        partial: false,
+        partial: options.allow_missing,
     };
+    let left = pair_left_out(source, target, method, reference_pair);
     let scaled = scale_with(&job, method)?;
     let icp_options = IcpOptions::default();
     let registration = options.effective_registration();
@@ -427,6 +470,7 @@ pub fn validate_pair_full(
         tre_loo_landmarks,
         chin_collinearity_deg: collinearity,
         warnings,
+        left_out: left,
     };
     Ok(PairOutcome {
         row,
@@ -585,6 +629,7 @@ pub fn failed_row(
         tre_loo_landmarks: Vec::new(),
         chin_collinearity_deg: None,
         warnings: Vec::new(),
+        left_out: Vec::new(),
     }
 }
 
@@ -640,6 +685,7 @@ pub fn pair_items(
 pub fn validate_items(
     specimens: &[Specimen],
     items: &[(usize, usize, ScaleMethod)],
+    reference_pair: &[String; 2],
     options: &ValidateOptions,
     progress: &dyn Progress,
 ) -> Vec<Row> {
@@ -647,7 +693,11 @@ pub fn validate_items(
     let mut rows = Vec::with_capacity(items.len());
     for &(i, j, m) in items {
         let (s, t) = (&specimens[i], &specimens[j]);
-        let row = validate_pair(s, t, m, options).unwrap_or_else(|e| failed_row(s, t, m, &e));
+        let row = validate_pair(s, t, m, reference_pair, options).unwrap_or_else(|e| {
+            let mut row = failed_row(s, t, m, &e);
+            row.left_out = pair_left_out(s, t, m, reference_pair);
+            row
+        });
         rows.push(row);
         progress.inc(1);
     }
@@ -658,11 +708,12 @@ pub fn validate_items(
 /// Every ordered pair × method of `specimens`, in [`work_items`] order.
 pub fn validate_specimens(
     specimens: &[Specimen],
+    reference_pair: &[String; 2],
     options: &ValidateOptions,
     progress: &dyn Progress,
 ) -> Vec<Row> {
     let items = work_items(specimens.len(), &options.methods);
-    validate_items(specimens, &items, options, progress)
+    validate_items(specimens, &items, reference_pair, options, progress)
 }
 
 /// Mean over the successful rows of each method; the lowest finite mean RMS is marked best.
@@ -756,7 +807,7 @@ pub fn load_specimens_from(
     } else {
         Positional::Refuse
     };
-    let study = crate::study::load_some(checked, &|i| indices.contains(&i))?;
+    let study = crate::study::load_some(checked, &|i| indices.contains(&i), options.allow_missing)?;
     let mut out = Vec::new();
     for &index in indices {
         let (entry, obs) = (&entries[index], &study.specimens[index]);
@@ -795,7 +846,9 @@ pub fn load_specimens_from(
             }
         };
         let landmarks = snap(&mesh, &set, &context)?;
-        let reference = reference_length(&mesh, &landmarks, &pair, &context).ok();
+        // A failed measurement leaves the lengths unknown: uniform and growth rows then fail
+        // saying so, the other methods still run.
+        let references = reference_lengths(&mesh, &landmarks, &pair, &context).unwrap_or_default();
         let size = match &entry.parameters {
             Some(p) => size_of(p)?,
             None => None,
@@ -804,7 +857,8 @@ pub fn load_specimens_from(
             id: entry.id.clone(),
             mesh,
             landmarks,
-            reference,
+            reference: references.combined(),
+            references,
             size,
         });
     }
@@ -826,7 +880,7 @@ pub struct Computed {
 pub fn compute(options: &ValidateOptions, progress: &dyn Progress) -> Result<Computed> {
     let (specimens, reference_pair) = load_specimens(options)?;
     progress.stage(1, 1, "scale, register, compare");
-    let rows = validate_specimens(&specimens, options, progress);
+    let rows = validate_specimens(&specimens, &reference_pair, options, progress);
     let summary = summarise(&rows, &options.methods);
     Ok(Computed {
         rows,
@@ -839,13 +893,22 @@ fn opt(v: Option<f64>) -> String {
     v.map(|x| format!("{x}")).unwrap_or_default()
 }
 
+/// The CSV cell of a row's `left_out`: `"what: reason; ..."` (quoted), empty when nothing.
+fn left_out_cell(left: &[LeftOut]) -> String {
+    if left.is_empty() {
+        return String::new();
+    }
+    let text: Vec<String> = left.iter().map(LeftOut::describe).collect();
+    format!("\"{}\"", text.join("; ").replace('"', "'"))
+}
+
 /// `validation.csv`: one line per row.
 pub fn rows_csv(rows: &[Row]) -> String {
-    let mut s = String::from("source,target,method,polygons,vertices,max,mean,sd,rms,within_tolerance,fre,tre,hausdorff,signed_mean,scale,true_scale,scale_error_pct,error,registration,tre_loo,chin_collinearity_deg\n");
+    let mut s = String::from("source,target,method,polygons,vertices,max,mean,sd,rms,within_tolerance,fre,tre,hausdorff,signed_mean,scale,true_scale,scale_error_pct,error,registration,tre_loo,chin_collinearity_deg,left_out\n");
     for r in rows {
         let _ = writeln!(
             s,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             r.source,
             r.target,
             r.method,
@@ -869,7 +932,8 @@ pub fn rows_csv(rows: &[Row]) -> String {
                 .unwrap_or_default(),
             r.registration,
             opt(r.tre_loo),
-            opt(r.chin_collinearity_deg)
+            opt(r.chin_collinearity_deg),
+            left_out_cell(&r.left_out)
         );
     }
     s
@@ -1026,13 +1090,18 @@ fn build_report(
 /// run has the same).
 pub fn options_fingerprint(options: &ValidateOptions) -> String {
     let methods: Vec<&str> = options.methods.iter().map(|m| m.name()).collect();
-    format!(
+    let mut text = format!(
         "methods={} tolerance={:?} icp={} landmarks={}",
         methods.join(","),
         options.tolerance,
         options.icp,
         options.landmarks.name()
-    )
+    );
+    // Only when set, so a run without it has the fingerprint it always had.
+    if options.allow_missing {
+        text.push_str(" allow_missing=true");
+    }
+    text
 }
 
 /// One shard of a validation (`gnathos validate --shard K/N`): the ordered pairs of the
@@ -1065,7 +1134,7 @@ pub fn run_shard(
         })
         .collect();
     progress.stage(2, 2, "scale, register, compare");
-    let rows = validate_items(&specimens, &local, options, progress);
+    let rows = validate_items(&specimens, &local, &reference_pair, options, progress);
     let header = crate::shard::PartHeader::new(
         PartKind::Validate,
         shard,
@@ -1090,6 +1159,7 @@ pub fn run_shard(
                 icp: options.icp,
                 landmarks: options.landmarks.name().to_string(),
                 registration: options.registration.name().to_string(),
+                allow_missing: options.allow_missing,
                 reference_pair,
                 rows,
             }),

@@ -6,7 +6,7 @@
 use gnathos_mesh::nalgebra::{Point3, Rotation3, Vector3};
 use gnathos_mesh::{LandmarkSet, TriMesh};
 use gnathos_pipeline::inputs::snap;
-use gnathos_pipeline::scale::{reference_length, ScaleMethod};
+use gnathos_pipeline::scale::{reference_lengths, ScaleMethod};
 use gnathos_pipeline::validate::{
     validate_pair, validate_specimens, work_items, Registration, Specimen, ValidateOptions,
 };
@@ -21,15 +21,21 @@ fn moved(p: Point3<f64>) -> Point3<f64> {
     r * Point3::from(p.coords * S) + Vector3::new(12.0, -40.0, 7.5)
 }
 
+/// The reference pair (1, 7): averaged over L/R.
+fn pair_17() -> [String; 2] {
+    ["1".to_string(), "7".to_string()]
+}
+
 fn specimen(id: &str, mesh: TriMesh, truth: &LandmarkSet, size: f64) -> Specimen {
     let landmarks = snap(&mesh, truth, id).expect("landmarks on the surface");
     let pair = ["1".to_string(), "7".to_string()];
-    let reference = reference_length(&mesh, &landmarks, &pair, id).ok();
+    let references = reference_lengths(&mesh, &landmarks, &pair, id).unwrap();
     Specimen {
         id: id.into(),
         mesh,
         landmarks,
-        reference,
+        reference: references.combined(),
+        references,
         size: Some(size),
     }
 }
@@ -68,7 +74,7 @@ fn every_method_recovers_an_exactly_scaled_copy() {
         ..ValidateOptions::new("unused.toml")
     };
     // The unscaled baseline cannot reach a copy 1.137 times as large.
-    let unscaled = validate_pair(&a, &b, ScaleMethod::Unscaled, &options).unwrap();
+    let unscaled = validate_pair(&a, &b, ScaleMethod::Unscaled, &pair_17(), &options).unwrap();
     assert!(
         unscaled.rms > 1.0 && unscaled.error.is_none(),
         "{unscaled:?}"
@@ -82,7 +88,7 @@ fn every_method_recovers_an_exactly_scaled_copy() {
         .iter()
         .flat_map(|&m| [(m, &options), (m, &fit)])
     {
-        let row = validate_pair(&a, &b, method, options).unwrap();
+        let row = validate_pair(&a, &b, method, &pair_17(), options).unwrap();
         assert_eq!((row.source.as_str(), row.target.as_str()), ("A", "B"));
         // An exact copy: every landmark is predicted exactly when left out.
         let loo = row.tre_loo.expect("a leave-one-out TRE");
@@ -124,7 +130,7 @@ fn every_method_recovers_an_exactly_scaled_copy() {
         }
     }
     // The reverse pair recovers 1/s.
-    let back = validate_pair(&b, &a, ScaleMethod::Uniform, &options).unwrap();
+    let back = validate_pair(&b, &a, ScaleMethod::Uniform, &pair_17(), &options).unwrap();
     assert!((back.scale.unwrap() - 1.0 / S).abs() < 1e-9);
 }
 
@@ -150,7 +156,7 @@ fn a_failing_pair_becomes_a_row_with_its_error() {
         methods: vec![ScaleMethod::Uniform, ScaleMethod::Tps],
         ..ValidateOptions::new("unused.toml")
     };
-    let rows = validate_specimens(&[a, b], &options, &NoProgress);
+    let rows = validate_specimens(&[a, b], &pair_17(), &options, &NoProgress);
     assert_eq!(rows.len(), 4);
     let failed: Vec<_> = rows.iter().filter(|r| r.error.is_some()).collect();
     // A -> B uniform needs B's reference; B -> A uniform needs B's too (as the source).

@@ -54,11 +54,15 @@ vertices, max, mean, sd, rms, within_tolerance (%), fre, tre, ...) and DIR/summa
 over pairs per method). When the manifest lists `parameters` files (synthetic classes from\n\
 `gnathos synth`), the recovered uniform scale factor is checked against the true size ratio\n\
 size_target / size_source (column scale_error_pct). The best method (lowest mean RMS) is marked.\n\n\
+Partial landmark sets: a study file lacking a scheme id is refused (every one listed, naming the file\n\
+and specimen); with --allow-missing each pair x method uses what both specimens have and lists what it\n\
+left out (row key left_out: what, reason; CSV column left_out); a pair a method cannot do at all\n\
+(e.g. a chin landmark absent) is a row with its error, not a failed run (docs/validation.md).\n\n\
 With --shard K/N only the K-th of N slices of the ordered pairs (source-major, each with every\n\
 method) is computed, reading only the specimens those pairs need, and DIR/validate.part-K-of-N.cbor is\n\
 written; `gnathos merge DIR -o OUT` combines the N parts into exactly the files an unsharded run writes\n\
 (docs/cluster.md).\n\n\
-Examples:\n  gnathos synth --out class1 && gnathos validate class1/study.toml --out class1/validation\n  gnathos validate study.toml --out val --methods uniform,tps --tolerance 2 --icp --json"
+Examples:\n  gnathos synth --out class1 && gnathos validate class1/study.toml --out class1/validation\n  gnathos validate study.toml --out val --methods uniform,tps --tolerance 2 --icp --json\n  gnathos validate partial/study.toml --out val --allow-missing --json"
 )]
 pub struct Args {
     /// Study manifest (TOML; see docs/study-manifest.md).
@@ -89,6 +93,13 @@ pub struct Args {
     /// Landmarks of each specimen.
     #[arg(long, value_enum, default_value_t = LandmarkSource::Consensus)]
     pub landmarks: LandmarkSource,
+    /// Partial landmark sets: the study's files may lack scheme ids (without it every absent
+    /// id is an error naming its file and specimen). Each pair x method then uses what both
+    /// specimens have — fits, FRE, TRE and LOO-TRE over the common landmarks; a reference-pair
+    /// side one lacks is left out of both (1-7L vs 1-7L); growth uses the source's other
+    /// masseter side — and lists what it left out (`left_out` in the rows: what, reason).
+    #[arg(long)]
+    pub allow_missing: bool,
     /// Compute only shard K of N (a contiguous slice of the ordered pairs) and write
     /// DIR/validate.part-K-of-N.cbor for `gnathos merge`.
     #[arg(long, value_name = "K/N", value_parser = crate::cmd::study::parse_shard)]
@@ -135,6 +146,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         icp: args.icp,
         landmarks: args.landmarks.to_pipeline(),
         registration,
+        allow_missing: args.allow_missing,
     };
     let progress = CliProgress::new(args.quiet || args.json);
     if let Some(shard) = args.shard {
@@ -145,11 +157,29 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     for w in &report.warnings {
         crate::output::print_notes(&[format!("warning: {w}")]);
     }
+    let left = left_out_summary(&report.rows);
+    if !left.is_empty() {
+        crate::output::print_notes(&[format!(
+            "note: left out of some pairs (a specimen lacks a landmark; per row: left_out in validation.json/.csv): {}",
+            left.join(", ")
+        )]);
+    }
     if args.json {
         print_json(&report)?;
         return Ok(());
     }
     print_report(&report, &args.out)
+}
+
+/// Every distinct `what` of the rows' `left_out`, in first-seen order.
+fn left_out_summary(rows: &[pipeline::Row]) -> Vec<String> {
+    let mut out: Vec<String> = Vec::new();
+    for l in rows.iter().flat_map(|r| &r.left_out) {
+        if !out.contains(&l.what) {
+            out.push(l.what.clone());
+        }
+    }
+    out
 }
 
 /// Prints a validation report as tables (warnings for failed pairs on stderr).

@@ -66,8 +66,25 @@ pub fn register_chin_axis(
     target: &LandmarkSet,
     icp_target: Option<(&TriMesh, &IcpOptions)>,
 ) -> Result<Registered> {
-    let ca = chin_axis_registration(source, target, &ChinAxisOptions::default())
-        .context("chin-axis registration")?;
+    register_chin_axis_with(
+        mesh,
+        source,
+        target,
+        icp_target,
+        &ChinAxisOptions::default(),
+    )
+}
+
+/// [`register_chin_axis`] with the protocol's landmarks given (e.g. only the rotation
+/// landmarks both sets have, for partial sets).
+pub fn register_chin_axis_with(
+    mesh: &TriMesh,
+    source: &LandmarkSet,
+    target: &LandmarkSet,
+    icp_target: Option<(&TriMesh, &IcpOptions)>,
+    chin: &ChinAxisOptions,
+) -> Result<Registered> {
+    let ca = chin_axis_registration(source, target, chin).context("chin-axis registration")?;
     let mut out = Registered {
         transform: ca.transform.clone(),
         fre: ca.fre,

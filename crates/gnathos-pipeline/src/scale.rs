@@ -342,9 +342,10 @@ impl LeftOut {
 /// affine, tps, growth-two-factor) every landmark placed in one set only; for uniform and
 /// growth each side of the reference `pair` whose landmarks are not both placed (the
 /// reference length is then the other side's); for growth each masseter side (7→13) not
-/// placed in the source (or, two-factor, in the target), and the bigonial width 7L–7R of the
-/// paper's growth when a set lacks it (the third factor then falls back to s). Empty for
-/// complete sets.
+/// placed in the source (or, two-factor, in the target; the paper's growth lists a target
+/// side too, as `target masseter side`, when it measures the width across the target's growth
+/// plane), and the bigonial width 7L–7R of the paper's growth when a set lacks it (the third
+/// factor then falls back to s). Empty for complete sets.
 pub fn left_out(
     method: ScaleMethod,
     source: &LandmarkSet,
@@ -441,6 +442,23 @@ pub fn left_out(
                         what: format!("masseter side {a}→{b}"),
                         reason: not_placed(id, which),
                     });
+                }
+            }
+            // The paper's growth measures the target's bigonial width across the target's
+            // own growth plane, which then has only the other side's masseter direction.
+            if let (ScaleMethod::Growth, Some(t)) = (method, target) {
+                let width = GrowthOptions::paper(1.0).width;
+                let width_placed = placed(t, &width.0) && placed(t, &width.1);
+                if let Some(id) = [&a, &b].into_iter().find(|i| !placed(t, i)) {
+                    if width_placed {
+                        out.push(LeftOut {
+                            what: format!("target masseter side {a}→{b}"),
+                            reason: format!(
+                                "{} (the target's growth-plane normal, across which the bigonial width is measured, uses the other side)",
+                                not_placed(id, "target")
+                            ),
+                        });
+                    }
                 }
             }
         }

@@ -25,7 +25,7 @@ use crate::error::Context as _;
 use crate::error::{PipelineError, Result};
 use crate::inputs::{load_landmarks, load_mesh, snap, LoadOptions, Positional, SetChoice, Snapped};
 use crate::progress::Progress;
-use crate::register::{register_chin_axis, Registered};
+use crate::register::{register_chin_axis_with, Registered};
 use crate::scale::{
     left_out, reference_lengths, scale_with, LeftOut, ReferenceLengths, ScaleJob, ScaleMethod,
 };
@@ -299,6 +299,29 @@ fn size_of(path: &Path) -> Result<Option<f64>> {
     Ok(v.get("size").and_then(serde_json::Value::as_f64))
 }
 
+/// The chin-axis protocol's landmarks for a pair: the paper's (1, 2, 3; rotation on 7L, 7R),
+/// and with `allow_missing` the rotation on the 7L / 7R both sets place (when one is left;
+/// otherwise the protocol's own error names what is missing).
+pub fn chin_axis_options(
+    source: &gnathos_mesh::LandmarkSet,
+    target: &gnathos_mesh::LandmarkSet,
+    allow_missing: bool,
+) -> ChinAxisOptions {
+    let mut o = ChinAxisOptions::default();
+    if allow_missing {
+        let both: Vec<String> = o
+            .rotate_on
+            .iter()
+            .filter(|id| source.position(id).is_some() && target.position(id).is_some())
+            .cloned()
+            .collect();
+        if !both.is_empty() {
+            o.rotate_on = both;
+        }
+    }
+    o
+}
+
 /// Scales, registers and compares one ordered pair by one method (`reference_pair`: the
 /// study's, for uniform and growth).
 pub fn validate_pair(
@@ -353,7 +376,11 @@ pub fn validate_pair_full(
     let scaled = scale_with(&job, method)?;
     let icp_options = IcpOptions::default();
     let registration = options.effective_registration();
-    let chin = ChinAxisOptions::default();
+    let chin = chin_axis_options(
+        &source.landmarks.set,
+        &target.landmarks.set,
+        options.allow_missing,
+    );
     let mut warnings = Vec::new();
     let collinearity = [&source.landmarks.set, &target.landmarks.set]
         .iter()
@@ -372,11 +399,12 @@ pub fn validate_pair_full(
         ScaleMethod::Similarity | ScaleMethod::Affine | ScaleMethod::Tps
     );
     let reg = match registration {
-        Registration::Paper | Registration::Icp => register_chin_axis(
+        Registration::Paper | Registration::Icp => register_chin_axis_with(
             &scaled.mesh,
             &scaled.landmarks,
             &target.landmarks.set,
             (registration == Registration::Icp).then_some((&target.mesh, &icp_options)),
+            &chin,
         )?,
         Registration::Fit => {
             let transform = if own_pose {
@@ -421,6 +449,7 @@ pub fn validate_pair_full(
         registration,
         &reg,
         &job,
+        &chin,
         &mut warnings,
     );
     let moved = reg.transform.apply_to_mesh(&scaled.mesh)?;
@@ -492,9 +521,9 @@ fn loo_tre(
     registration: Registration,
     reg: &Registered,
     job: &ScaleJob<'_>,
+    chin: &ChinAxisOptions,
     warnings: &mut Vec<String>,
 ) -> (Option<f64>, Vec<String>) {
-    let chin = ChinAxisOptions::default();
     let mut keep: Vec<String> = Vec::new();
     let (pose, after) = match registration {
         Registration::Fit => (
@@ -513,7 +542,7 @@ fn loo_tre(
             keep.extend(chin.rotate_on.iter().cloned());
             // ICP's correction on top of the chin-axis pose of the full fit.
             let after = if registration == Registration::Icp {
-                chin_axis_pose(job, method, target)
+                chin_axis_pose(job, method, target, chin)
                     .and_then(|ca| ca.inverse())
                     .map(|inv| reg.transform.compose(&inv))
             } else {
@@ -577,7 +606,12 @@ fn loo_tre(
 }
 
 /// The chin-axis pose of the full fit (for the ICP correction in [`loo_tre`]).
-fn chin_axis_pose(job: &ScaleJob<'_>, method: ScaleMethod, target: &Specimen) -> Option<Transform> {
+fn chin_axis_pose(
+    job: &ScaleJob<'_>,
+    method: ScaleMethod,
+    target: &Specimen,
+    chin: &ChinAxisOptions,
+) -> Option<Transform> {
     let warp = if method == ScaleMethod::Unscaled {
         Warp::Linear(Transform::identity())
     } else {
@@ -593,7 +627,7 @@ fn chin_axis_pose(job: &ScaleJob<'_>, method: ScaleMethod, target: &Specimen) ->
         .ok()?
     };
     let moved = warp.apply_landmarks(&job.source.set);
-    gnathos_fit::chin_axis_registration(&moved, &target.landmarks.set, &ChinAxisOptions::default())
+    gnathos_fit::chin_axis_registration(&moved, &target.landmarks.set, chin)
         .ok()
         .map(|ca| ca.transform)
 }

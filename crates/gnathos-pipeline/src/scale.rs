@@ -147,25 +147,25 @@ impl ReferenceLengths {
         (n > 0).then(|| sum / n as f64)
     }
 
-    /// The reference lengths of a pair of specimens (`self` the source, `other` the
-    /// target), like with like: both `direct` when both have it; else, when the two specimens
-    /// have different sides measured, each one's mean over the sides **both** have (a side
-    /// one of them lacks is left out of both, so a one-sided jaw is compared side for side);
-    /// otherwise each one's [`combined`](Self::combined) length.
-    pub fn paired_with(&self, other: &ReferenceLengths) -> (Option<f64>, Option<f64>) {
-        if let (Some(a), Some(b)) = (self.direct, other.direct) {
-            return (Some(a), Some(b));
+    /// The reference lengths of a pair of specimens (`self` the source, `other` the target)
+    /// side for side, when neither has the pair's own length and they have different sides
+    /// measured: each one's mean over the sides **both** have (a side one of them lacks is
+    /// left out of both, so a one-sided jaw is compared like with like). None otherwise (no
+    /// side in common, or the same sides: each one's [`combined`](Self::combined) length).
+    pub fn side_for_side(&self, other: &ReferenceLengths) -> Option<(f64, f64)> {
+        if self.direct.is_some() || other.direct.is_some() {
+            return None;
         }
         let common: Vec<usize> = (0..2)
             .filter(|&k| self.sides[k].is_some() && other.sides[k].is_some())
             .collect();
         let same_sides = (0..2).all(|k| self.sides[k].is_some() == other.sides[k].is_some());
-        if common.is_empty() || same_sides || self.direct.is_some() || other.direct.is_some() {
-            return (self.combined(), other.combined());
+        if common.is_empty() || same_sides {
+            return None;
         }
         let pick =
             |r: &ReferenceLengths| Self::mean(common.iter().filter_map(|&k| r.sides[k].as_ref()));
-        (pick(self), pick(other))
+        pick(self).zip(pick(other))
     }
 }
 

@@ -149,7 +149,7 @@ pub struct Specimen {
     /// over the sides placed: [`ReferenceLengths::combined`] of `references`).
     pub reference: Option<f64>,
     /// The reference pair's geodesic lengths per side: a pair of specimens with different
-    /// sides placed is compared over the sides both have ([`ReferenceLengths::paired_with`]).
+    /// sides placed is compared over the sides both have ([`ReferenceLengths::side_for_side`]).
     pub references: ReferenceLengths,
     /// True size factor (synthetic classes' `parameters` file).
     pub size: Option<f64>,
@@ -361,7 +361,12 @@ pub fn validate_pair_full(
     reference_pair: &[String; 2],
     options: &ValidateOptions,
 ) -> Result<PairOutcome> {
-    let (source_reference, target_reference) = source.references.paired_with(&target.references);
+    // Like with like: a reference-pair side one specimen lacks is left out of both.
+    let (source_reference, target_reference) =
+        match source.references.side_for_side(&target.references) {
+            Some((a, b)) => (Some(a), Some(b)),
+            None => (source.reference, target.reference),
+        };
     let job = ScaleJob {
         mesh: &source.mesh,
         source: &source.landmarks,

@@ -166,6 +166,46 @@ def test_validate_fit_registration_is_cli(cls, tmp_path):
         assert nan_to_none(same_document(v, "validate")) == same_document(cli, "validate")
 
 
+def test_validate_allow_missing_lists_what_it_left_out(cls, tmp_path):
+    """A class whose S3 files lack 13R: refused naming it; with ``allow_missing=True`` the
+    pairs without S3 are the complete class's rows, those with S3 list ``landmark 13R`` in
+    ``left_out`` and leave it out of LOO-TRE; the same document as the CLI's."""
+    import shutil
+
+    out, report = cls
+    partial = tmp_path / "partial"
+    shutil.copytree(out, partial)
+    files = [p for p in (partial / "landmarks").glob("S3.*.json") if "truth" not in p.name]
+    assert files
+    for p in files:
+        with open(p) as f:
+            doc = json.load(f)
+        doc["landmarks"] = [l for l in doc["landmarks"] if l["id"] != "13R"]
+        with open(p, "w") as f:
+            json.dump(doc, f)
+    manifest = partial / "study.toml"
+    with pytest.raises(gnathos.GnathosError, match="13R"):
+        gnathos.validate(manifest, methods=["similarity"])
+    v = gnathos.validate(manifest, methods=["similarity"], allow_missing=True)
+    full = gnathos.validate(report["manifest"], methods=["similarity"])
+    complete = {(r["source"], r["target"]): r for r in full["rows"]}
+    assert len(v["rows"]) == 3 * 2
+    for row in v["rows"]:
+        assert row["error"] is None
+        if "S3" in (row["source"], row["target"]):
+            assert [l["what"] for l in row["left_out"]] == ["landmark 13R"]
+            assert "13R" not in row["tre_loo_landmarks"]
+        else:
+            assert row["left_out"] == []
+            c = complete[(row["source"], row["target"])]
+            for k in ("mean", "max", "rms", "fre", "tre", "tre_loo"):
+                assert row[k] == pytest.approx(c[k], rel=1e-9, abs=1e-12), k
+    if CLI:
+        cli = run_cli("validate", manifest, "--out", tmp_path / "v", "--methods", "similarity",
+                      "--allow-missing", "--json")
+        assert nan_to_none(same_document(v, "validate")) == same_document(cli, "validate")
+
+
 def surface_landmarks(V, F, path):
     g = gnathos.ExactGeodesic(V, F)
     lm = gnathos.read_landmarks(path)

@@ -1205,3 +1205,34 @@ pub fn run_shard(
         },
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A validation body as part files held it before `left_out` and `allow_missing`
+    /// existed: still read (as complete sets), so `gnathos merge` combines old parts.
+    #[test]
+    fn part_bodies_without_left_out_still_read() {
+        let old = serde_json::json!({
+            "methods": ["uniform"], "tolerance": 3.0, "icp": false, "landmarks": "consensus",
+            "registration": "paper", "reference_pair": ["1", "7"],
+            "rows": [{
+                "source": "A", "target": "B", "method": "uniform", "polygons": 1,
+                "vertices": 3, "max": 1.0, "mean": 0.5, "sd": 0.1, "rms": 0.6,
+                "within_tolerance": 100.0, "fre": 0.2, "tre": 0.3, "hausdorff": 1.0,
+                "signed_mean": 0.0, "scale": 1.1, "true_scale": null,
+                "scale_error_pct": null, "error": null, "registration": "paper",
+                "tre_loo": 0.4, "tre_loo_landmarks": ["4L"], "chin_collinearity_deg": 30.0,
+                "warnings": []
+            }]
+        });
+        let mut bytes = Vec::new();
+        ciborium::into_writer(&old, &mut bytes).unwrap();
+        let body: crate::shard::ValidateBody = ciborium::from_reader(&bytes[..]).unwrap();
+        assert!(!body.allow_missing);
+        assert_eq!(body.rows.len(), 1);
+        assert!(body.rows[0].left_out.is_empty());
+        assert_eq!(body.rows[0].mean, 0.5);
+    }
+}

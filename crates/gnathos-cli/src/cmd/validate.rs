@@ -221,23 +221,27 @@ pub fn print_report(
         "loo-tre",
         "scale err%"
     );
+    // No statistic where it cannot be computed (every pair failed, no landmark to measure).
+    let num = |v: f64, width: usize, digits: usize| {
+        if v.is_finite() {
+            format!("{v:>width$.digits$}")
+        } else {
+            format!("{:>width$}", "-")
+        }
+    };
     for s in &report.summary {
         outln!(
-            "{} {:<17} {:>5} {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>9.2} {:>8.3} {:>8} {:>8} {:>10}",
+            "{} {:<17} {:>5} {} {} {} {} {} {} {} {:>8} {:>10}",
             if s.best { "*" } else { " " },
             s.method,
             s.pairs,
-            s.max,
-            s.mean,
-            s.sd,
-            s.rms,
-            s.within_tolerance,
-            s.fre,
-            if s.tre.is_finite() {
-                format!("{:.3}", s.tre)
-            } else {
-                "-".into()
-            },
+            num(s.max, 9, 3),
+            num(s.mean, 9, 3),
+            num(s.sd, 9, 3),
+            num(s.rms, 9, 3),
+            num(s.within_tolerance, 9, 2),
+            num(s.fre, 8, 3),
+            num(s.tre, 8, 3),
             s.tre_loo
                 .map(|e| format!("{e:.3}"))
                 .unwrap_or_else(|| "-".into()),

@@ -1208,8 +1208,6 @@ pub fn run_shard(
 
 #[cfg(test)]
 mod tests {
-    use super::*;
-
     /// A validation body as part files held it before `left_out` and `allow_missing`
     /// existed: still read (as complete sets), so `gnathos merge` combines old parts.
     #[test]

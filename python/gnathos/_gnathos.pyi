@@ -223,10 +223,12 @@ def study(
     *,
     method: str = "exact",
     geodesic_edma: bool = True,
+    allow_missing: bool = False,
     out: Optional[PathType] = None,
     progress: Optional[ProgressCallback] = None,
 ) -> Dict[str, Any]:
-    """The structure of ``results.json``.
+    """The structure of ``results.json``. ``allow_missing``: the files may lack scheme ids;
+    the pairs needing one are skipped and listed in ``skipped_pairs``.
 
     >>> r = study("class/study.toml")
     """

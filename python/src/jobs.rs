@@ -344,16 +344,19 @@ pub fn transfer_landmarks<'py>(
 /// choice, local and global ratio tables and summaries, asymmetry, EDMA mean forms.
 /// Returns the structure of ``results.json``. With ``out`` the tables and figures are also
 /// written there (as the command does). ``progress``: a callable(message, done, total).
+/// ``allow_missing``: the files may lack scheme ids; the pairs needing one are skipped and
+/// listed in ``skipped_pairs`` (as those of a landmark marked missing always are).
 ///
 /// >>> r = gnathos.study("class/study.toml")                      # doctest: +SKIP
 /// >>> r["reference_pair"], [s["scope"] for s in r["summaries"]]   # doctest: +SKIP
 #[pyfunction]
-#[pyo3(signature = (manifest, *, method = "exact", geodesic_edma = true, out = None, progress = None))]
+#[pyo3(signature = (manifest, *, method = "exact", geodesic_edma = true, allow_missing = false, out = None, progress = None))]
 pub fn study<'py>(
     py: Python<'py>,
     manifest: PathBuf,
     method: &str,
     geodesic_edma: bool,
+    allow_missing: bool,
     out: Option<PathBuf>,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
@@ -361,10 +364,11 @@ pub fn study<'py>(
     let reporter = Reporter::new(progress);
     let (results, notes) = py
         .detach(|| {
-            let results = gnathos_pipeline::study::compute(
+            let results = gnathos_pipeline::study::compute_with(
                 &manifest,
                 method,
                 geodesic_edma,
+                allow_missing,
                 reporter.as_dyn(),
             )?;
             let notes = match &out {

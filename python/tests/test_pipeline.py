@@ -204,6 +204,13 @@ def test_validate_allow_missing_lists_what_it_left_out(cls, tmp_path):
         cli = run_cli("validate", manifest, "--out", tmp_path / "v", "--methods", "similarity",
                       "--allow-missing", "--json")
         assert nan_to_none(same_document(v, "validate")) == same_document(cli, "validate")
+    # The study: refused without the flag; with it the pairs needing 13R are skipped, listed.
+    with pytest.raises(gnathos.GnathosError, match="13R"):
+        gnathos.study(manifest, method="euclidean")
+    r = gnathos.study(manifest, method="euclidean", allow_missing=True)
+    assert r["skipped_pairs"] and all(s["specimen"] == "S3" and "13" in s["pair"] for s in r["skipped_pairs"])
+    assert not any(l["specimen"] == "S3" and l["side"] == s["side"] and l["pair"] == s["pair"]
+                   for l in r["local_ratios"] for s in r["skipped_pairs"])
 
 
 def surface_landmarks(V, F, path):

@@ -360,3 +360,94 @@ fn validate_allow_missing_compares_the_reference_pair_side_for_side() {
     let want = both("S3") / both("S1");
     assert!((got - want).abs() < 1e-6 * want, "{got} vs {want}");
 }
+
+fn study(manifest: &Path, out: &Path, extra: &[&str]) -> Output {
+    gnathos()
+        .arg("study")
+        .arg(manifest)
+        .arg("--out")
+        .arg(out)
+        .args(["--json", "--no-geodesic-edma"])
+        .args(extra)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn study_allow_missing_skips_and_lists_the_pairs_of_an_absent_landmark() {
+    let dir = tempfile::tempdir().unwrap();
+    let manifest_full = class(dir.path());
+    let d = dir.path();
+    edited(
+        &observation(d, "S3"),
+        &["13R"],
+        false,
+        &d.join("landmarks/S3.no13r.json"),
+    );
+    edited(
+        &observation(d, "S3"),
+        &["13R"],
+        true,
+        &d.join("landmarks/S3.null13r.json"),
+    );
+    let swap = |to: &str, name: &str| {
+        manifest(
+            &manifest_full,
+            &[("landmarks/S3.O1.s1.json".into(), to.into())],
+            name,
+        )
+    };
+    let partial = swap("landmarks/S3.no13r.json", "partial.toml");
+    let marked = swap("landmarks/S3.null13r.json", "marked.toml");
+    let out = study(&partial, &d.join("refused"), &[]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("13R") && err.contains("specimen S3"), "{err}");
+
+    let report = ok_json(&study(&partial, &d.join("s_partial"), &["--allow-missing"]));
+    // Independent: the same specimen with 13R marked missing (accepted without the flag).
+    let marked_report = ok_json(&study(&marked, &d.join("s_marked"), &[]));
+    let skipped = report["skipped_pairs"].as_array().unwrap();
+    assert!(!skipped.is_empty());
+    for s in skipped {
+        assert_eq!(s["specimen"], "S3", "{s}");
+        assert!(
+            s["pair"].as_array().unwrap().contains(&Value::from("13")),
+            "{s}"
+        );
+        assert!(s["reason"].as_str().unwrap().contains("13R"), "{s}");
+    }
+    let key = |v: &Value| {
+        v.as_array()
+            .unwrap()
+            .iter()
+            .map(|s| (s["observer"].clone(), s["side"].clone(), s["pair"].clone()))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(
+        key(&report["skipped_pairs"]),
+        key(&marked_report["skipped_pairs"])
+    );
+    // Every other pair is the complete run's (13 is not in the reference pair).
+    let local = |dir: &str| read_json(&d.join(dir).join("results.json"))["local_ratios"].clone();
+    let full = ok_json(&study(&manifest_full, &d.join("s_full"), &[]));
+    assert!(full["skipped_pairs"].as_array().unwrap().is_empty());
+    let is_skipped = |r: &Value| {
+        skipped.iter().any(|s| {
+            s["specimen"] == r["specimen"]
+                && s["observer"] == r["observer"]
+                && s["side"] == r["side"]
+                && s["pair"] == r["pair"]
+        })
+    };
+    let kept: Vec<Value> = local("s_full")
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|r| !is_skipped(r))
+        .cloned()
+        .collect();
+    assert!(kept.len() < local("s_full").as_array().unwrap().len());
+    assert_eq!(local("s_partial"), Value::from(kept));
+    assert_eq!(local("s_partial"), local("s_marked"));
+}

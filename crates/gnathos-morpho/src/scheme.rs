@@ -240,7 +240,7 @@ impl SetProblem {
             ),
             SetProblem::Absent { id } => (
                 None,
-                format!("id {id} is absent (mark it missing in the file, or allow missing landmarks with --allow-missing — measure, landmarks check, validate — to go on without it; `gnathos study` needs every scheme id in a manifest's files, placed or marked missing)"),
+                format!("id {id} is absent (mark it missing in the file, or allow missing landmarks with --allow-missing — measure, landmarks check, study, validate — to go on without it)"),
             ),
             SetProblem::Positional {
                 landmarks,

@@ -429,6 +429,10 @@ pub struct StudyResults {
     pub local_ratio_averages: Vec<LocalRatioAverage>,
     /// EDMA mean forms of the consensus markings, when every specimen has the landmarks.
     pub edma: Option<StudyEdma>,
+    /// Every pair a marking could not measure, with why (no local or global ratio for it).
+    /// (Absent from results.json files written before it existed: read as none.)
+    #[serde(default)]
+    pub skipped_pairs: Vec<SkippedPair>,
 }
 
 /// EDMA mean forms over the study's specimens (consensus markings, snapped).
@@ -509,6 +513,52 @@ pub struct SpecimenStudy {
     pub euclidean_form: Option<Vec<Vec<f64>>>,
     /// Geodesic form matrix (rows) when the method is geodesic and it was asked for.
     pub geodesic_form: Option<Vec<Vec<f64>>>,
+    /// Pairs a marking could not measure (a landmark marked missing, or absent under
+    /// `--allow-missing`), same order as `local_ratios`. (Absent from part files written
+    /// before it existed: read as none.)
+    #[serde(default)]
+    pub skipped_pairs: Vec<SkippedPair>,
+}
+
+/// A pair of one marking that has no local ratio (and so no global ratio), with why.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SkippedPair {
+    /// Specimen id.
+    pub specimen: String,
+    /// Observer (`consensus` for the consensus marking).
+    pub observer: String,
+    /// Session (0 for the consensus).
+    pub session: u32,
+    /// Side.
+    pub side: crate::scheme::Side,
+    /// Base ids of the pair (`["7", "13"]`).
+    pub pair: [String; 2],
+    /// Why (`landmark 13R is absent from the file`).
+    pub reason: String,
+}
+
+/// The pairs of one marking's measurements that [`records_of`] leaves out.
+fn skipped_of(
+    specimen: &str,
+    observer: &str,
+    session: u32,
+    m: &SpecimenMeasurements,
+) -> Vec<SkippedPair> {
+    m.pairs
+        .iter()
+        .filter(|p| p.length.is_none() || p.local_ratio.is_none())
+        .map(|p| SkippedPair {
+            specimen: specimen.into(),
+            observer: observer.into(),
+            session,
+            side: p.side,
+            pair: p.pair.clone(),
+            reason: p
+                .reason
+                .clone()
+                .unwrap_or_else(|| "not measured".to_string()),
+        })
+        .collect()
 }
 
 /// The study-wide part of [`run_study`]: precision, reference pair, EDMA landmarks.
@@ -608,6 +658,7 @@ pub fn measure_specimen(
     };
     let mut checks = Vec::new();
     let mut local = Vec::new();
+    let mut skipped = Vec::new();
     for (&(observer, session, set), (m, report)) in markings.iter().zip(&measured.markings) {
         let ctx = format!("specimen {} {observer} s{session}", entry.id);
         let sides = check_sides(set, scheme, Some(&mesh), &options.sides, &ctx).ok();
@@ -620,6 +671,7 @@ pub fn measure_specimen(
             sides,
         });
         local.extend(records_of(&entry.id, observer, session, m));
+        skipped.extend(skipped_of(&entry.id, observer, session, m));
     }
     let (euclidean_form, geodesic_form) = (measured.euclidean_form, measured.geodesic_form);
     Ok(SpecimenStudy {
@@ -628,6 +680,7 @@ pub fn measure_specimen(
         local_ratios: local,
         euclidean_form,
         geodesic_form,
+        skipped_pairs: skipped,
     })
 }
 
@@ -817,11 +870,13 @@ pub fn combine_study(
     }
     let mut checks = Vec::new();
     let mut local = Vec::new();
+    let mut skipped = Vec::new();
     let mut euclidean_forms = Some(Vec::new());
     let mut geodesic_forms = Some(Vec::new());
     for s in specimens {
         checks.extend(s.checks);
         local.extend(s.local_ratios);
+        skipped.extend(s.skipped_pairs);
         let to_matrix = |rows: Vec<Vec<f64>>| from_rows(&rows);
         euclidean_forms = euclidean_forms
             .zip(s.euclidean_form.and_then(to_matrix))
@@ -861,6 +916,7 @@ pub fn combine_study(
         global_ratios: grs,
         local_ratios: local,
         edma,
+        skipped_pairs: skipped,
     })
 }
 

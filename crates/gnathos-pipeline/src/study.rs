@@ -89,7 +89,14 @@ pub fn load_some(
 
 /// Reads and checks the manifest at `path`, then [`load`]s it.
 pub fn load_file(path: &Path) -> Result<LoadedStudy> {
-    load(Manifest::from_file(path)?)
+    load_file_with(path, false)
+}
+
+/// [`load_file`]; `allow_missing` (`--allow-missing`): files may lack scheme ids ([`load_some`]).
+pub fn load_file_with(path: &Path, allow_missing: bool) -> Result<LoadedStudy> {
+    let checked = Manifest::from_file(path)?;
+    let n = checked.manifest.specimens.len();
+    load_some(checked, &|i| i < n, allow_missing)
 }
 
 fn read_mesh(p: &Path) -> std::result::Result<TriMesh, String> {
@@ -114,8 +121,21 @@ pub fn compute(
     geodesic_edma: bool,
     progress: &dyn Progress,
 ) -> Result<StudyResults> {
+    compute_with(manifest, method, geodesic_edma, false, progress)
+}
+
+/// [`compute`] with partial landmark sets allowed or not (`allow_missing`, `--allow-missing`:
+/// a file may lack scheme ids; the pairs needing one are skipped and listed in
+/// [`StudyResults::skipped_pairs`], like the pairs of a landmark marked missing).
+pub fn compute_with(
+    manifest: &Path,
+    method: DistanceMethod,
+    geodesic_edma: bool,
+    allow_missing: bool,
+    progress: &dyn Progress,
+) -> Result<StudyResults> {
     progress.stage(1, 2, "reading the manifest, landmarks and meshes");
-    let loaded = load_file(manifest)?;
+    let loaded = load_file_with(manifest, allow_missing)?;
     // Every mesh is read before the first expensive step, so a bad mesh late in the
     // manifest is reported before any computing; all bad ones in one error.
     let paths: Vec<PathBuf> = loaded
@@ -211,7 +231,7 @@ pub fn run_shard(
 ) -> Result<ShardReport> {
     progress.stage(1, 1, "study shard");
     let manifest_text = crate::shard::read_manifest_bytes(&options.manifest)?;
-    let loaded = load_file(&options.manifest)?;
+    let loaded = load_file_with(&options.manifest, options.allow_missing)?;
     let opts = study_options(options.method, options.geodesic_edma);
     let plan = plan_study(&loaded, &opts);
     let range = shard.range(loaded.specimens.len());
@@ -225,9 +245,15 @@ pub fn run_shard(
         &options.manifest,
         &manifest_text,
         format!(
-            "method={} geodesic_edma={}",
+            "method={} geodesic_edma={}{}",
             options.method.as_str(),
-            options.geodesic_edma
+            options.geodesic_edma,
+            // Only when set, so a run without it has the fingerprint it always had.
+            if options.allow_missing {
+                " allow_missing=true"
+            } else {
+                ""
+            }
         ),
     );
     crate::shard::write_part(
@@ -286,6 +312,10 @@ pub struct StudyRunOptions {
     pub method: DistanceMethod,
     /// Also the geodesic EDMA mean form.
     pub geodesic_edma: bool,
+    /// Partial landmark sets (`--allow-missing`): files may lack scheme ids; the pairs that
+    /// need one are skipped and listed (`skipped_pairs`). Without it every absent id is an
+    /// error (all listed, naming the file and specimen).
+    pub allow_missing: bool,
 }
 
 /// The summary `gnathos study --json` prints.
@@ -309,6 +339,9 @@ pub struct StudyReport {
     pub most_precise_landmarks: Vec<String>,
     /// Why `most_precise_landmarks` is empty (null when it is not).
     pub most_precise_landmarks_reason: Option<String>,
+    /// Every pair a marking could not measure (a landmark marked missing, or absent under
+    /// `--allow-missing`), with why: no local or global ratio for it.
+    pub skipped_pairs: Vec<gnathos_morpho::study::SkippedPair>,
     /// Every file written.
     pub files: Vec<String>,
     /// Lines for the user (figures not drawn).
@@ -320,10 +353,11 @@ pub struct StudyReport {
 pub fn run(options: &StudyRunOptions, progress: &dyn Progress) -> Result<StudyReport> {
     // The output folder is checked (and prepared) before any computing.
     crate::outputs::prepare_output_dir(&options.out)?;
-    let results = compute(
+    let results = compute_with(
         &options.manifest,
         options.method,
         options.geodesic_edma,
+        options.allow_missing,
         progress,
     )?;
     finish(&results, &options.out)
@@ -361,6 +395,7 @@ pub fn finish(results: &StudyResults, out: &Path) -> Result<StudyReport> {
         most_precise_landmarks_reason: most_precise.is_empty().then(|| {
             "no landmark has a spread: precision needs at least two observations (observers or sessions) of a specimen".to_string()
         }),
+        skipped_pairs: results.skipped_pairs.clone(),
         files: files.iter().map(|p| p.display().to_string()).collect(),
         notes,
     })

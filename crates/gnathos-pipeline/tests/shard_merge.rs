@@ -88,6 +88,7 @@ fn sharded_study_merges_to_the_unsharded_bytes() {
         out,
         method: DistanceMethod::Exact,
         geodesic_edma: true,
+        allow_missing: false,
     };
     let unsharded = dir.path().join("unsharded");
     let report = study::run(&options(unsharded.clone()), &NoProgress).unwrap();
@@ -196,6 +197,7 @@ fn sharded_validation_merges_to_the_unsharded_bytes_and_refuses_bad_sets() {
             out: sparts.clone(),
             method: DistanceMethod::Euclidean,
             geodesic_edma: false,
+            allow_missing: false,
         },
         Shard::new(1, 4).unwrap(),
         &NoProgress,

@@ -65,6 +65,12 @@ pub struct Args {
     /// write DIR/study.part-K-of-N.cbor for `gnathos merge`.
     #[arg(long, value_name = "K/N", value_parser = parse_shard)]
     pub shard: Option<Shard>,
+    /// Partial landmark sets: the manifest's files may lack scheme ids (without it every
+    /// absent id is an error naming its file and specimen); the pairs needing an absent
+    /// landmark are skipped and listed (`skipped_pairs` in --json and results.json), as those
+    /// of a landmark marked missing always are.
+    #[arg(long)]
+    pub allow_missing: bool,
     /// Print the summary as JSON.
     #[arg(long)]
     pub json: bool,
@@ -82,6 +88,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         out: args.out.clone(),
         method: args.method.to_morpho(),
         geodesic_edma: !args.no_geodesic_edma,
+        allow_missing: args.allow_missing,
     };
     let progress = CliProgress::new(args.json);
     if let Some(shard) = args.shard {
@@ -90,6 +97,18 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     let report = run_study(&options, &progress)?;
     print_notes(&report.notes);
+    if !report.skipped_pairs.is_empty() {
+        print_notes(&[format!(
+            "note: {} pair(s) of the markings not measured (a landmark missing; skipped_pairs in results.json), e.g. {} {} {}-{} {:?}: {}",
+            report.skipped_pairs.len(),
+            report.skipped_pairs[0].specimen,
+            report.skipped_pairs[0].observer,
+            report.skipped_pairs[0].pair[0],
+            report.skipped_pairs[0].pair[1],
+            report.skipped_pairs[0].side,
+            report.skipped_pairs[0].reason
+        )]);
+    }
     if args.json {
         return print_json(&report);
     }

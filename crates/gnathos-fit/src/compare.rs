@@ -274,8 +274,9 @@ pub fn unsigned_distances(mesh: &TriMesh, points: &[Point3<f64>]) -> Vec<f64> {
 }
 
 /// Parallel closest-point driver. Queries are visited in Morton (Z-curve) order of their
-/// positions so consecutive queries touch the same BVH nodes (cache reuse on large meshes);
-/// results are written back in input order.
+/// positions so consecutive queries touch the same BVH nodes (cache reuse on large meshes)
+/// and each can start from its predecessor's face ([`gnathos_mesh::Bvh::closest_point_from`]:
+/// same distances bit for bit); results are written back in input order.
 fn distances_with(
     mesh: &TriMesh,
     points: &[Point3<f64>],
@@ -288,9 +289,13 @@ fn distances_with(
         .par_chunks_mut(CHUNK)
         .zip(order.par_chunks(CHUNK))
         .for_each(|(out, idx)| {
+            // Each query starts from the face its Morton predecessor (in this chunk) landed
+            // on: usually at or next to the answer, it bounds the search from the root.
+            let mut hint = None;
             for (o, &i) in out.iter_mut().zip(idx) {
                 let p = &points[i as usize];
-                if let Some(c) = bvh.closest_point(p) {
+                if let Some(c) = bvh.closest_point_from(p, hint) {
+                    hint = Some(c.surface_point.face);
                     *o = value(p, c);
                 }
             }

@@ -214,3 +214,49 @@ proptest! {
         assert_exact(&m, &queries(&m, seed ^ 0xABCD, 50));
     }
 }
+
+/// A hint (any face, near or far, or out of range) only starts the search: the distance is
+/// still the brute force's, bit for bit.
+#[test]
+fn hinted_queries_match_brute_force() {
+    let sphere = uv_sphere(50.0, Point3::new(3.0, -2.0, 1.0), 71, 142).unwrap();
+    let shell = uv_sphere(50.5, Point3::new(3.0, -2.0, 1.0), 57, 131).unwrap();
+    let mut cases: Vec<(TriMesh, Vec<Point3<f64>>)> = vec![(
+        sphere.clone(),
+        shell.positions().iter().step_by(7).copied().collect(),
+    )];
+    for (seed, size, offset) in [(21, 1.0, [0.0; 3]), (22, 1e-3, [1e7, -2e7, 3e6])] {
+        let m = soup(seed, 500, size, offset);
+        let qs = queries(&m, seed * 3, 400);
+        cases.push((m, qs));
+    }
+    for (m, qs) in &cases {
+        let bvh = m.bvh();
+        let faces = m.face_count() as u32;
+        let mut previous = None;
+        for (i, q) in qs.iter().enumerate() {
+            let slow = bvh.closest_point_linear(q, f64::INFINITY).unwrap();
+            let hints = [
+                previous,
+                Some(slow.surface_point.face),
+                Some((i as u32 * 7919) % faces),
+                Some(faces),
+                Some(u32::MAX),
+                None,
+            ];
+            for hint in hints {
+                let fast = bvh.closest_point_from(q, hint).unwrap();
+                assert_eq!(
+                    fast.distance.to_bits(),
+                    slow.distance.to_bits(),
+                    "query {q:?} hint {hint:?}: BVH {} vs brute force {}",
+                    fast.distance,
+                    slow.distance
+                );
+                let again = (fast.surface_point.position(m) - fast.position).norm();
+                assert!(again <= 1e-9 * (1.0 + q.coords.norm()));
+            }
+            previous = Some(bvh.closest_point(q).unwrap().surface_point.face);
+        }
+    }
+}

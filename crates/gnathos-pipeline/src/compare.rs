@@ -78,8 +78,9 @@ pub fn compare(options: &CompareOptions) -> Result<CompareReport> {
         ),
         ("--csv", options.csv.as_deref()),
     ])?;
-    let a = load_mesh(&options.a, "A")?;
-    let b = load_mesh(&options.b, "B")?;
+    // Both files at once (each reader is mostly sequential; big meshes take seconds).
+    let (a, b) = rayon::join(|| load_mesh(&options.a, "A"), || load_mesh(&options.b, "B"));
+    let (a, b) = (a?, b?);
     let (c, seconds) = compare_loaded(
         &a,
         &b,

@@ -454,6 +454,23 @@ impl Bvh {
     /// A finite bound prunes the search early; it is the fast path for distance maps
     /// where only near hits matter.
     pub fn closest_point_within(&self, p: &Point3<f64>, max_distance: f64) -> Option<ClosestPoint> {
+        self.search(p, max_distance, None)
+    }
+
+    /// [`Bvh::closest_point`] started from a guess: the distance to face `hint` (e.g. the
+    /// answer of a nearby query) bounds the search from the first node, so far fewer boxes
+    /// survive the culling. The distance is the same, bit for bit, whatever the hint (an
+    /// out-of-range hint is ignored); on exact ties the face reported may be the hint.
+    pub fn closest_point_from(&self, p: &Point3<f64>, hint: Option<u32>) -> Option<ClosestPoint> {
+        self.search(p, f64::INFINITY, hint)
+    }
+
+    fn search(
+        &self,
+        p: &Point3<f64>,
+        max_distance: f64,
+        hint: Option<u32>,
+    ) -> Option<ClosestPoint> {
         if self.root == EMPTY {
             return None;
         }
@@ -481,8 +498,19 @@ impl Bvh {
         } else {
             f64::INFINITY
         };
-        let mut thr = threshold(best_d2);
         let mut best: Option<(u32, [f64; 3], [f64; 3])> = None;
+        // A hint is one of the triangles the brute force compares, so starting from it
+        // only prunes what could not win (same culling argument as a triangle found first).
+        if let Some(f) = hint.filter(|&f| (f as usize) < self.faces.len()) {
+            let (cp, bary) = closest_on_triangle(q, &self.corners(f));
+            let d = sub(cp, q);
+            let d2 = dot(d, d);
+            if d2 <= best_d2 {
+                best_d2 = d2;
+                best = Some((f, cp, bary));
+            }
+        }
+        let mut thr = threshold(best_d2);
         let mut stack = Stack::new();
         stack.push((self.root, 0.0));
         while let Some((r, d2)) = stack.pop() {

@@ -10,7 +10,8 @@
 //! ```text
 //! cargo run --release -p gnathos-fit --example landmark_eval -- [--real DIR] [--templates K]
 //!     [--targets T] [--vertices V] [--target-vertices V] [--json OUT] [--no-real] [--no-synthetic]
-//!     [--no-cpd] [--beta B] [--lambda L] [--real-only]
+//!     [--no-cpd] [--beta B] [--lambda L] [--real-only] [--no-backward] [--no-refine] [--mirror]
+//!     [--symmetrize] [--detail-real]
 //! ```
 //! Prints markdown tables (per landmark: mean and max error, mean spread) and the timing of each
 //! target (wall and process CPU seconds).
@@ -171,6 +172,9 @@ fn main() {
             }
         }
     }
+    if flag("--no-backward") {
+        options.backward = false;
+    }
     if flag("--one-stage") {
         options.cpd_refine = None;
     }
@@ -278,6 +282,98 @@ fn main() {
                     f.runner_up_ratio, f.cpd_sigma, f.cpd_iterations, f.cpd_rms_displacement,
                     if f.rejected { " REJECTED" } else { "" }
                 );
+            }
+        }
+        if flag("--symmetrize") {
+            let mut e = Evaluation::default();
+            for (s, r) in specimens.iter().zip(&results) {
+                let mesh = &s.mesh;
+                let at = |id: &str| {
+                    r.combined
+                        .iter()
+                        .find(|c| c.id == id)
+                        .map(|c| Point3::from(c.position))
+                };
+                let mut normal = gnathos_mesh::nalgebra::Vector3::zeros();
+                let mut mids = Vec::new();
+                for c in &r.combined {
+                    let other = swap_vts(&c.id);
+                    if other == c.id || !c.id.starts_with("vts") {
+                        continue;
+                    }
+                    let k: usize = c.id[3..].parse().unwrap_or(0);
+                    let o: usize = other[3..].parse().unwrap_or(0);
+                    if k > o {
+                        continue;
+                    }
+                    if let (Some(a), Some(b)) = (at(&c.id), at(&other)) {
+                        normal += (a - b).normalize();
+                        mids.push(Point3::from((a.coords + b.coords) * 0.5));
+                    }
+                }
+                let normal = normal.normalize();
+                let offset =
+                    mids.iter().map(|m| normal.dot(&m.coords)).sum::<f64>() / mids.len() as f64;
+                let reflect = |p: &Point3<f64>| p - normal * (2.0 * (normal.dot(&p.coords) - offset));
+                for c in &r.combined {
+                    let Some(t) = s.landmarks.position(&c.id) else {
+                        continue;
+                    };
+                    let other = swap_vts(&c.id);
+                    let mut points: Vec<Point3<f64>> = Vec::new();
+                    for f in r.fits.iter().filter(|f| !f.rejected) {
+                        if let Some(p) = f.predictions.iter().find(|p| p.id == c.id) {
+                            points.push(Point3::from(p.position));
+                        }
+                        if other != c.id {
+                            if let Some(p) = f.predictions.iter().find(|p| p.id == other) {
+                                let q = reflect(&Point3::from(p.position));
+                                if let Some(cp) = mesh.bvh().closest_point(&q) {
+                                    points.push(cp.position);
+                                }
+                            }
+                        }
+                    }
+                    let m = gnathos_fit::landmark::multi::geometric_median(&points).expect("median");
+                    let m = mesh.bvh().closest_point(&m).expect("surface").position;
+                    e.scored.push(gnathos_fit::landmark::evaluate::ScoredLandmark {
+                        target: s.name.clone(),
+                        id: c.id.clone(),
+                        error: (m - t).norm(),
+                        spread: 0.0,
+                        templates: points.len(),
+                        warning: false,
+                    });
+                }
+            }
+            let v = e.filter(|id| id.starts_with("vts"));
+            table("symmetrized (target's own plane), correspondence points", &v);
+            table("symmetrized, mapped", &e.filter(|id| !id.starts_with("vts")));
+        }
+        if flag("--detail-real") {
+            for (s, r) in specimens.iter().zip(&results) {
+                for c in &r.combined {
+                    let Some(t) = s.landmarks.position(&c.id) else {
+                        continue;
+                    };
+                    if !c.id.starts_with("vts") {
+                        continue;
+                    }
+                    let e = |q: [f64; 3]| (Point3::from(q) - t).norm();
+                    print!("  {} {}: combined {:.2}", s.name, c.id, e(c.position));
+                    for f in &r.fits {
+                        if let Some(p) = f.predictions.iter().find(|p| p.id == c.id) {
+                            print!(
+                                " | {} rigid {:.1} def {:.1} ref {:.1}",
+                                f.template,
+                                e(p.rigid),
+                                e(p.deformed),
+                                e(p.position)
+                            );
+                        }
+                    }
+                    println!();
+                }
             }
         }
         if flag("--nearest") {

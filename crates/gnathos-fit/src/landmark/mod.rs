@@ -15,7 +15,11 @@
 //!    with the lowest symmetric RMS.
 //! 4. **Deformation.** Non-rigid Coherent Point Drift of the template samples onto the target
 //!    samples ([`deform`]); each template landmark is mapped by the similarity, moved by the
-//!    displacement field and projected onto the target surface (closest point).
+//!    displacement field and projected onto the target surface (closest point). With
+//!    [`LandmarkOptions::backward`] (default) the target samples are also deformed onto the
+//!    template's (inverse similarity, same stages), the target point carried onto the template
+//!    landmark is found from its nearest backward images, and the prediction is the midpoint of
+//!    the two directions' points, projected; then the normal-matching refinement ([`refine`]).
 //!
 //! Then per landmark id ([`multi`]): the geometric median of the templates' projected
 //! predictions, projected onto the surface again, with the spread between templates as the
@@ -121,6 +125,14 @@ pub struct LandmarkOptions {
     pub spread_warning: f64,
     /// Leave out a template whose deformed surface RMS exceeds this × the median (default 2.5).
     pub reject_factor: f64,
+    /// Also deform the target onto each template (the inverse similarity, then the same CPD
+    /// stages with the roles swapped) and take, per landmark, the midpoint of the forward
+    /// prediction and the target point that the backward field carries onto the template
+    /// landmark, before the refinement. CPD is not symmetric (the template is the mixture, the
+    /// target the data); the two directions' biases differ, so their midpoint is closer to the
+    /// correspondence on smooth borders where points slide (default true; measured in
+    /// docs/landmarks.md).
+    pub backward: bool,
     /// Do not deform (nor refine) a template when every vertex of it, mapped by the similarity,
     /// lies within this fraction of the target's sample spacing of the target surface (default
     /// 0.05): the surfaces already coincide, and CPD between two samplings of one surface would
@@ -147,6 +159,7 @@ impl Default for LandmarkOptions {
             spread_warning: 3.0,
             reject_factor: 2.5,
             coincide_fraction: 0.05,
+            backward: true,
         }
     }
 }
@@ -222,6 +235,10 @@ pub struct PreparedSurface {
     pub rms_radius: f64,
     /// Vertex areas and smoothed normals for the refinement.
     pub refine: RefineSurface,
+    /// CPD kernels over the samples alone, one per CPD stage, built when first needed (the
+    /// backward registration, [`LandmarkOptions::backward`], deforms this surface onto each
+    /// template).
+    reverse_kernels: std::sync::OnceLock<Vec<LowRankKernel>>,
 }
 
 impl PreparedSurface {
@@ -260,6 +277,26 @@ impl PreparedSurface {
             centroid,
             rms_radius,
             refine: RefineSurface::new(mesh, normal_radius),
+            reverse_kernels: std::sync::OnceLock::new(),
+        })
+    }
+
+    /// The CPD kernels over the samples alone (one per stage of `options`), built once.
+    fn reverse_kernels(&self, options: &LandmarkOptions) -> &[LowRankKernel] {
+        self.reverse_kernels.get_or_init(|| {
+            options
+                .cpd
+                .iter()
+                .chain(options.cpd.as_ref().and(options.cpd_refine.as_ref()))
+                .map(|c| {
+                    LowRankKernel::new(
+                        &self.cloud.points,
+                        c.beta * self.rms_radius,
+                        c.rank,
+                        options.ransac.seed,
+                    )
+                })
+                .collect()
         })
     }
 
@@ -408,7 +445,8 @@ pub struct Prediction {
     pub rigid: [f64; 3],
     /// After the similarity and the deformation, before projection.
     pub mapped: [f64; 3],
-    /// `mapped` projected onto the target surface.
+    /// `mapped` projected onto the target surface; with [`LandmarkOptions::backward`], the
+    /// projected midpoint of that and the backward registration's point.
     pub deformed: [f64; 3],
     /// The prediction: `deformed` refined by normal matching (or `deformed` without refinement).
     pub position: [f64; 3],
@@ -610,12 +648,38 @@ pub fn fit_template(
         / active.max(1) as f64)
         .sqrt();
     let global_rotation = similarity.linear() / scale;
+    // Backward registration (see `LandmarkOptions::backward`): the target samples, mapped into
+    // the template frame by the inverse similarity, deformed onto the template samples.
+    let backward = match similarity.inverse() {
+        Some(inverse) if options.backward && !stages.is_empty() => {
+            let mut moved: Vec<Point3<f64>> = target
+                .cloud
+                .points
+                .iter()
+                .map(|p| inverse.apply_point(p))
+                .collect();
+            for (c, k) in stages.iter().zip(target.reverse_kernels(options)) {
+                moved = cpd_nonrigid(
+                    &moved,
+                    target.cloud.len(),
+                    &ts.cloud.points,
+                    k,
+                    target.rms_radius / scale,
+                    c,
+                )
+                .moved;
+            }
+            Some(moved)
+        }
+        _ => None,
+    };
+    let linear = similarity.linear();
     let mut near = Vec::new();
     let mut predictions = Vec::with_capacity(template.placed.len());
     for (row, (id, at)) in template.placed.iter().enumerate() {
         let z = mapped[active + row];
         let moved = current[active + row];
-        let (Some(rigid), Some(c)) = (
+        let (Some(rigid), Some(mut c)) = (
             target_mesh.bvh().closest_point(&z),
             target_mesh.bvh().closest_point(&moved),
         ) else {
@@ -623,6 +687,36 @@ pub fn fit_template(
                 which: "target".into(),
             });
         };
+        if let Some(back) = &backward {
+            // The target point carried onto the template landmark: the 6 target samples whose
+            // backward images are nearest to it, each corrected by its image's offset from the
+            // landmark (mapped into the target frame), Gaussian-weighted by that offset.
+            let mut nearest: Vec<(f64, usize)> = back
+                .iter()
+                .enumerate()
+                .map(|(j, q)| ((q - at).norm_squared(), j))
+                .collect();
+            let k = nearest.len().min(6);
+            nearest.select_nth_unstable_by(k.saturating_sub(1), |a, b| a.0.total_cmp(&b.0));
+            let h2 = (ts.cloud.voxel * ts.cloud.voxel).max(f64::MIN_POSITIVE);
+            let mut sum = Vector3::zeros();
+            let mut weight = 0.0;
+            for &(d2, j) in &nearest[..k] {
+                let w = (-0.5 * d2 / h2).exp().max(1e-12);
+                sum += (target.cloud.points[j].coords + linear * (at - back[j])) * w;
+                weight += w;
+            }
+            if weight > 0.0 {
+                let estimate = Point3::from(sum / weight);
+                if let Some(b) = target_mesh.bvh().closest_point(&estimate) {
+                    let mid = Point3::from((b.position.coords + c.position.coords) * 0.5);
+                    if let Some(m) = target_mesh.bvh().closest_point(&mid) {
+                        c = m;
+                    }
+                }
+            }
+        }
+
         let position = match (&options.refine, template.placed_normals[row]) {
             (Some(r), n) if n.norm_squared() > 0.0 && !coincide => {
                 ts.cloud
@@ -706,7 +800,7 @@ pub struct AutoLandmarks {
 }
 
 /// One-line description of the method, for provenance notes in landmark files.
-pub const METHOD: &str = "gnathos automatic landmarks: FPFH + RANSAC similarity, symmetric scaled point-to-plane ICP, two-stage non-rigid CPD, projection onto the surface, normal-matching refinement, geometric median over templates";
+pub const METHOD: &str = "gnathos automatic landmarks: FPFH + RANSAC similarity, symmetric scaled point-to-plane ICP, two-stage non-rigid CPD template to target and target to template (midpoint of the two predictions), projection onto the surface, normal-matching refinement, geometric median over templates";
 
 impl AutoLandmarks {
     /// A provenance record (method, templates, per-template registration, per-landmark spread)
@@ -723,6 +817,7 @@ impl AutoLandmarks {
                 .collect::<Vec<_>>(),
             "spread_warning_mm": options.spread_warning,
             "registration_points": options.registration_points,
+            "backward": options.backward,
             "cpd": options.cpd.map(|c| serde_json::json!({"beta": c.beta, "lambda": c.lambda, "outlier_weight": c.outlier_weight})),
             "cpd_refine": options.cpd_refine.map(|c| serde_json::json!({"beta": c.beta, "lambda": c.lambda, "outlier_weight": c.outlier_weight})),
             "refine": options.refine.map(|r| serde_json::json!({"search_radius": r.search_radius, "distance_scale": r.distance_scale, "angle_tolerance_deg": r.angle_tolerance_deg, "normal_radius": r.normal_radius, "frame_radius": r.frame_radius})),

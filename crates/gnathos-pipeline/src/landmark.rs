@@ -124,6 +124,9 @@ pub struct LandmarkJobOptions {
     pub spread_warning: f64,
     /// Seed of the RANSAC draws (same seed, same output).
     pub seed: Option<u64>,
+    /// Deform the template onto the mesh only (no backward registration, about a third faster,
+    /// less accurate: docs/landmarks.md).
+    pub no_backward: bool,
 }
 
 /// A template as read from `--templates`.
@@ -329,6 +332,7 @@ pub fn landmark(
     let declared = options.out.declared_frame()?;
     let mut fit_options = LandmarkOptions {
         spread_warning: options.spread_warning,
+        backward: !options.no_backward,
         ..LandmarkOptions::default()
     };
     if let Some(seed) = options.seed {

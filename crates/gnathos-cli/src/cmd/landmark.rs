@@ -80,6 +80,10 @@ pub struct Args {
     /// Seed of the random alignment draws (same seed, same output).
     #[arg(long, value_name = "N")]
     pub seed: Option<u64>,
+    /// Register each template onto the mesh only, not also the mesh onto each template (about a
+    /// third faster; the two-way registration is more accurate, see docs/landmarks.md).
+    #[arg(long)]
+    pub no_backward: bool,
     /// Print the result as JSON.
     #[arg(long)]
     pub json: bool,
@@ -101,6 +105,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             scheme: args.scheme,
             spread_warning: args.spread_warning,
             seed: args.seed,
+            no_backward: args.no_backward,
         },
         &CliProgress::new(args.json),
     )?;

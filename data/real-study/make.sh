@@ -3,8 +3,9 @@
 # "Landmarks on the real meshes"). Needs the built binary and ../shared/data/real beside the
 # repository. Usage: data/real-study/make.sh [path/to/gnathos]
 #
-# Engine: `gnathos landmark` (FPFH + RANSAC similarity, scaled ICP, two-stage CPD, projection,
-# normal-matching refinement, geometric median over the templates). Two "sessions" of the one
+# Engine: `gnathos landmark` (FPFH + RANSAC similarity, scaled ICP, two-stage CPD template to
+# mesh and mesh to template with the midpoint of the two, projection, normal-matching
+# refinement, geometric median over the templates). Two "sessions" of the one
 # observer "transfer" (the study needs a spread to compute precision on), with independent
 # templates: session 1 = 4 synthetic mandibles of class seed 1, session 2 = 4 of class seed 2
 # (10k vertices each; truth landmarks RAS, mm). transfer/X.sN.json is the --json report,

@@ -314,7 +314,8 @@ fn main() {
                 let normal = normal.normalize();
                 let offset =
                     mids.iter().map(|m| normal.dot(&m.coords)).sum::<f64>() / mids.len() as f64;
-                let reflect = |p: &Point3<f64>| p - normal * (2.0 * (normal.dot(&p.coords) - offset));
+                let reflect =
+                    |p: &Point3<f64>| p - normal * (2.0 * (normal.dot(&p.coords) - offset));
                 for c in &r.combined {
                     let Some(t) = s.landmarks.position(&c.id) else {
                         continue;
@@ -334,21 +335,29 @@ fn main() {
                             }
                         }
                     }
-                    let m = gnathos_fit::landmark::multi::geometric_median(&points).expect("median");
+                    let m =
+                        gnathos_fit::landmark::multi::geometric_median(&points).expect("median");
                     let m = mesh.bvh().closest_point(&m).expect("surface").position;
-                    e.scored.push(gnathos_fit::landmark::evaluate::ScoredLandmark {
-                        target: s.name.clone(),
-                        id: c.id.clone(),
-                        error: (m - t).norm(),
-                        spread: 0.0,
-                        templates: points.len(),
-                        warning: false,
-                    });
+                    e.scored
+                        .push(gnathos_fit::landmark::evaluate::ScoredLandmark {
+                            target: s.name.clone(),
+                            id: c.id.clone(),
+                            error: (m - t).norm(),
+                            spread: 0.0,
+                            templates: points.len(),
+                            warning: false,
+                        });
                 }
             }
             let v = e.filter(|id| id.starts_with("vts"));
-            table("symmetrized (target's own plane), correspondence points", &v);
-            table("symmetrized, mapped", &e.filter(|id| !id.starts_with("vts")));
+            table(
+                "symmetrized (target's own plane), correspondence points",
+                &v,
+            );
+            table(
+                "symmetrized, mapped",
+                &e.filter(|id| !id.starts_with("vts")),
+            );
         }
         if flag("--detail-real") {
             for (s, r) in specimens.iter().zip(&results) {

@@ -67,10 +67,13 @@ fn main() {
             pairs.push((i, j));
         }
     }
-    // Goal-directed pruning off, then on (the default), one after the other; best of 3.
+    // Goal-directed pruning off, on (the default), on with the goal (A*) order; one after
+    // the other, best of 3.
     let mut reference: Option<Vec<f64>> = None;
-    for goal in [false, true] {
-        let solver = ExactSolver::new(&mesh).with_goal_pruning(goal);
+    for (goal, order) in [(false, false), (true, false), (true, true)] {
+        let solver = ExactSolver::new(&mesh)
+            .with_goal_pruning(goal)
+            .with_goal_order(order);
         let mut best = f64::INFINITY;
         let mut cpu_best = f64::INFINITY;
         let mut out = None;
@@ -90,7 +93,7 @@ fn main() {
                 .fold(0.0f64, f64::max)
         });
         println!(
-            "31x31 matrix goal_pruning={goal} {best:.3}s wall, {cpu_best:.3}s CPU (max {:.2} mm) {st:?} worst rel diff vs off {worst:.2e}",
+            "31x31 matrix goal_pruning={goal} goal_order={order} {best:.3}s wall, {cpu_best:.3}s CPU (max {:.2} mm) {st:?} worst rel diff vs off {worst:.2e}",
             d.iter().fold(0.0f64, |a, &b| a.max(b))
         );
         reference.get_or_insert(d);

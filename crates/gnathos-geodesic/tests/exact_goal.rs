@@ -46,6 +46,16 @@ fn check(mesh: &TriMesh, name: &str, n: usize, seed: u64) {
     let (d_on, st_on) = pair_distances_with_stats(&on, &pts, &pairs).unwrap();
     let (d_off, st_off) = pair_distances_with_stats(&off, &pts, &pairs).unwrap();
     assert_eq!(st_off.windows_pruned, 0);
+    // Pruning in the plain (distance) order.
+    let plain = ExactSolver::new(mesh).with_goal_order(false);
+    let (d_plain, st_plain) = pair_distances_with_stats(&plain, &pts, &pairs).unwrap();
+    for (k, (&a, &b)) in d_plain.iter().zip(&d_off).enumerate() {
+        assert!(
+            rel(a, b) <= 1e-12,
+            "{name} pair {:?}: pruned, plain order {a:.15} vs unpruned {b:.15}",
+            pairs[k]
+        );
+    }
     let mut worst: f64 = 0.0;
     for (k, (&a, &b)) in d_on.iter().zip(&d_off).enumerate() {
         assert!(
@@ -90,9 +100,11 @@ fn check(mesh: &TriMesh, name: &str, n: usize, seed: u64) {
     }
     eprintln!(
         "{name}: {} pairs, worst relative difference {worst:.1e}; windows propagated {} \
-         unpruned, {} pruned ({} dropped by the goal test)",
+         unpruned, {} pruned in distance order, {} pruned in goal order ({} dropped by the \
+         goal test)",
         pairs.len(),
         st_off.windows_propagated,
+        st_plain.windows_propagated,
         st_on.windows_propagated,
         st_on.windows_pruned
     );
@@ -166,7 +178,8 @@ fn target_behind_a_wall_is_reached_around_it() {
     let (a, b) = (vertex_at(2.0, 2.0), vertex_at(8.0, 2.0));
     let on = ExactSolver::new(mesh);
     let off = ExactSolver::new(mesh).with_goal_pruning(false);
-    for solver in [&on, &off] {
+    let plain = ExactSolver::new(mesh).with_goal_order(false);
+    for solver in [&on, &off, &plain] {
         let d = solver.distance(&a, &b).unwrap();
         assert!(
             (d - 14.0).abs() <= 1e-9,

@@ -408,6 +408,12 @@ pub(crate) struct Workspace {
     /// Goal-directed pruning on (set per run): windows and pseudo-source events that
     /// cannot lead to a pending target shorter than its bound are dropped.
     goal_on: bool,
+    /// Goal-directed order (A*, with `goal_on`): queue keys are raised by a lower bound of
+    /// the straight distance to the nearest pending target, and never below the key of the
+    /// event that queues them (see [`Workspace::goal_key`]).
+    goal_order: bool,
+    /// Key of the event being processed (the last popped).
+    cur_key: f64,
     /// The pending targets as `[x, y, z, bound]`: bound ≥ the target's final distance.
     goal: Vec<[f64; 4]>,
     /// Statistics: windows and pseudo-source events dropped by the goal test.
@@ -448,6 +454,8 @@ impl Workspace {
         self.propagated = 0;
         self.pruned = 0;
         self.goal_on = false;
+        self.goal_order = false;
+        self.cur_key = 0.0;
         self.goal.clear();
     }
 
@@ -520,10 +528,12 @@ impl Workspace {
                 self.pred[v as usize] = origin;
             }
             if geo.pseudo[v as usize] && d <= self.limit {
-                if self.goal_on && self.beyond_goal(geo.vertex_pos[v as usize], d, 0.0) {
+                let p = geo.vertex_pos[v as usize];
+                if self.goal_on && self.beyond_goal(p, d, 0.0) {
                     self.pruned += 1;
                 } else {
-                    self.heap.push(d, VERTEX | v);
+                    let key = self.goal_key(p, d, 0.0);
+                    self.heap.push(key, VERTEX | v);
                 }
             }
         }
@@ -599,14 +609,51 @@ impl Workspace {
         true
     }
 
-    /// The goal test of a window (see [`Workspace::beyond_goal`]).
+    /// The queue key of an event at the 3D segment of centre `p` and half-length `h`
+    /// reached at distance at least `lb`. Plain order: `lb`. Goal order (A*):
+    /// `max(k, lb + min_t max(0, |p − t| − h))` with `k` the key of the event queueing it
+    /// ("pathmax"). With `F(W) = min_t min_{x∈I} (D_W(x) + |x − t|)` over the pending
+    /// targets — which never falls from parent to child (the straight distance is
+    /// 1-Lipschitz, and the pending set only shrinks) — every key is at most its event's
+    /// `F` and at least its parent's key, so keys are monotone (the radix heap's need) and
+    /// a target whose value is at most the key popped is settled: anything still to come
+    /// reaches it no shorter than its key.
     #[inline]
-    fn window_beyond_goal(&self, geo: &Geometry, w: &Window) -> bool {
+    fn goal_key(&self, p: [f64; 3], lb: f64, h: f64) -> f64 {
+        if !self.goal_order {
+            return lb;
+        }
+        let mut m = f64::INFINITY;
+        for g in &self.goal {
+            let (dx, dy, dz) = (p[0] - g[0], p[1] - g[1], p[2] - g[2]);
+            m = m.min(dx * dx + dy * dy + dz * dz);
+        }
+        let ahead = if m.is_finite() {
+            (m.sqrt() - h).max(0.0)
+        } else {
+            0.0
+        };
+        // Rounding: keep the bound below the true one.
+        self.cur_key.max((lb + ahead) * (1.0 - 1e-12))
+    }
+
+    /// Centre and half-length of a window's interval in 3D.
+    #[inline]
+    fn window_sphere(geo: &Geometry, w: &Window) -> ([f64; 3], f64) {
         let s = &geo.side_line[3 * w.face as usize + w.side as usize];
         let mid = 0.5 * (w.b0 + w.b1);
         // Half-length, widened for the rounding of the centre.
         let h = 0.5 * (w.b1 - w.b0) * (1.0 + 1e-12) + 1e-12 * mid.abs();
-        let p = [s[0] + mid * s[3], s[1] + mid * s[4], s[2] + mid * s[5]];
+        (
+            [s[0] + mid * s[3], s[1] + mid * s[4], s[2] + mid * s[5]],
+            h,
+        )
+    }
+
+    /// The goal test of a window (see [`Workspace::beyond_goal`]).
+    #[inline]
+    fn window_beyond_goal(&self, geo: &Geometry, w: &Window) -> bool {
+        let (p, h) = Self::window_sphere(geo, w);
         self.beyond_goal(p, w.min_distance(), h)
     }
 
@@ -644,6 +691,12 @@ impl Workspace {
             self.windows.push(w);
             let idx = (self.windows.len() - 1) as u32;
             list.push((w.b0, w.b1, idx));
+            let key = if self.goal_order {
+                let (p, h) = Self::window_sphere(geo, &w);
+                self.goal_key(p, key, h)
+            } else {
+                key
+            };
             self.heap.push(key, idx);
         }
         self.side_windows[i] = list;
@@ -922,6 +975,7 @@ impl Workspace {
         record: bool,
         limit: f64,
         goal_pruning: bool,
+        goal_order: bool,
     ) {
         self.reset(geo, record, limit);
         for t in &mut self.targets {
@@ -959,6 +1013,7 @@ impl Workspace {
             // a key of −∞).
             self.max_pending_target(geo, mesh, f64::NEG_INFINITY);
             self.goal_on = true;
+            self.goal_order = goal_order;
         }
         self.seed(geo, mesh, sources);
         let mut bound = f64::INFINITY;
@@ -976,10 +1031,15 @@ impl Workspace {
                 break;
             }
             pops += 1;
+            self.cur_key = item.key();
             if item.code & VERTEX != 0 {
                 let v = item.code & !VERTEX;
                 let d = self.dist[v as usize];
-                if d < item.key() || d >= self.emitted[v as usize] * (1.0 - 1e-14) {
+                // Plain order: a key above the distance is a stale event (the newer one
+                // came first). Goal order: keys exceed distances; the emitted check alone
+                // skips repeats.
+                let stale = !self.goal_order && d < item.key();
+                if stale || d >= self.emitted[v as usize] * (1.0 - 1e-14) {
                     continue;
                 }
                 if self.goal_on && self.beyond_goal(geo.vertex_pos[v as usize], d, 0.0) {

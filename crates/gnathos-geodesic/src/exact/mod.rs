@@ -92,6 +92,8 @@ pub struct ExactSolver<'m> {
     geo: Geometry,
     /// Goal-directed pruning of targeted propagations (see [`ExactSolver::with_goal_pruning`]).
     goal_pruning: bool,
+    /// Goal-directed (A*) order of targeted propagations (see [`ExactSolver::with_goal_order`]).
+    goal_order: bool,
 }
 
 /// Counters of one propagation (for profiling and tests).
@@ -120,6 +122,7 @@ impl<'m> ExactSolver<'m> {
             geo: Geometry::new(mesh),
             mesh: Cow::Borrowed(mesh),
             goal_pruning: true,
+            goal_order: true,
         }
     }
 
@@ -130,6 +133,16 @@ impl<'m> ExactSolver<'m> {
     /// give the same distances and paths; off exists for tests and measurements.
     pub fn with_goal_pruning(mut self, on: bool) -> Self {
         self.goal_pruning = on;
+        self
+    }
+
+    /// Turns the goal-directed (A*) queue order of targeted queries on (the default) or
+    /// off (it acts only with [`ExactSolver::with_goal_pruning`] on): windows are processed
+    /// in order of their smallest distance plus a lower bound of the straight distance to
+    /// the nearest pending target, so targets get their first values, and the goal test
+    /// its tight bounds, sooner. Same distances and paths either way.
+    pub fn with_goal_order(mut self, on: bool) -> Self {
+        self.goal_order = on;
         self
     }
 
@@ -147,6 +160,7 @@ impl ExactSolver<'static> {
             geo: Geometry::new(&mesh),
             mesh: Cow::Owned(mesh),
             goal_pruning: true,
+            goal_order: true,
         }
     }
 }
@@ -199,6 +213,7 @@ impl<'m> ExactSolver<'m> {
                 false,
                 false,
                 f64::INFINITY,
+                false,
                 false,
             );
             let stats = PropagationStats {
@@ -311,6 +326,7 @@ impl<'m> ExactSolver<'m> {
                 false,
                 limit,
                 self.goal_pruning,
+                self.goal_order,
             );
             let d = (0..targets.len())
                 .map(|i| ws.target_value(&self.geo, &self.mesh, i).0)
@@ -346,6 +362,7 @@ impl<'m> ExactSolver<'m> {
             false,
             true,
             f64::INFINITY,
+            false,
             false,
         );
         Ok(ExactField::new(self, src, ws))
@@ -384,6 +401,7 @@ impl<'m> ExactSolver<'m> {
             true,
             f64::INFINITY,
             self.goal_pruning,
+            self.goal_order,
         );
         Ok(ExactField::new(self, src, ws))
     }

@@ -644,10 +644,7 @@ impl Workspace {
         let mid = 0.5 * (w.b0 + w.b1);
         // Half-length, widened for the rounding of the centre.
         let h = 0.5 * (w.b1 - w.b0) * (1.0 + 1e-12) + 1e-12 * mid.abs();
-        (
-            [s[0] + mid * s[3], s[1] + mid * s[4], s[2] + mid * s[5]],
-            h,
-        )
+        ([s[0] + mid * s[3], s[1] + mid * s[4], s[2] + mid * s[5]], h)
     }
 
     /// The goal test of a window (see [`Workspace::beyond_goal`]).

@@ -38,15 +38,27 @@
 //! may stay above their exact values — still lengths of real paths, which is all the
 //! vertex filter and the saddle cones need (a vertex on `γ` is reached by `γ`'s carriers
 //! and gets its exact distance before its exact event is popped; an earlier emission
-//! from an overestimate only adds real paths). The queue order is unchanged (keys are the
-//! windows' smallest distances), so the early exit settles a target exactly when the
-//! unpruned propagation would: `γ`'s carriers all have keys at most `d*(t)`. So the
-//! targets' values, and the windows they are traced back through (paths), are those of
-//! the unpruned propagation; only vertex distances far from the targets differ, and
+//! from an overestimate only adds real paths). In the plain order (keys are the windows'
+//! smallest distances) the early exit settles a target exactly when the unpruned
+//! propagation would: `γ`'s carriers all have keys at most `d*(t)`. So the targets'
+//! values, and the windows they are traced back through (paths), are those of the
+//! unpruned propagation; only vertex distances far from the targets differ, and
 //! nothing of a targeted propagation exposes them (the distance queries return target
 //! values, the recorded fields behind [`crate::path::path`] and
 //! [`crate::path::paths_from`] are read only along the traced paths).
 //! [`ExactSolver::with_goal_pruning`] turns it off (tests compare both to 1e-12).
+//!
+//! The goal order (A*, [`ExactSolver::with_goal_order`], on by default) queues a window
+//! at `max(k_parent, lb + min_t max(0, |c − t| − h))` instead of `lb`. The straight
+//! distance is 1-Lipschitz, so `F(W) = min_t min_{x∈I}(D_W(x) + |x − t|)` never falls
+//! from a window to its children, and by induction every key is at most its window's
+//! `F` and at least its parent's key: pushes stay monotone (the radix heap) and a target
+//! whose value is at most the popped key is final (whatever is still to come reaches it
+//! no shorter than its own key). Vertices may now be emitted before their distance is
+//! final; a later, lower distance re-emits them (the emitted check), and the early
+//! emission only added real paths. Targets get their values, and the goal test its tight
+//! bounds, sooner. The processing order differs, so results agree with the plain order
+//! to rounding (tests: 1e-12 relative; the demo study's 15 783 numbers to 1.2e-13).
 //!
 //! Conventions: distances in mesh units (mm), `f64::INFINITY` where unreachable (another
 //! connected component). Sources and targets are [`SurfacePoint`]s (a vertex, or a point

@@ -89,6 +89,27 @@ fn manifest(study: &Path, replace: &[(String, String)], name: &str) -> PathBuf {
     p
 }
 
+/// A copy of the manifest (`name`) whose `specimen` observation has the landmarks `ids`
+/// removed (`mark_missing`: kept with `position: null`); the edited file is written beside
+/// the original as `landmarks/{specimen}.{tag}.json`.
+fn with_edited(
+    study: &Path,
+    specimen: &str,
+    ids: &[&str],
+    mark_missing: bool,
+    tag: &str,
+    name: &str,
+) -> PathBuf {
+    let d = study.parent().unwrap();
+    let to = format!("landmarks/{specimen}.{tag}.json");
+    edited(&observation(d, specimen), ids, mark_missing, &d.join(&to));
+    manifest(
+        study,
+        &[(format!("landmarks/{specimen}.O1.s1.json"), to)],
+        name,
+    )
+}
+
 fn validate(study: &Path, out: &Path, extra: &[&str]) -> Output {
     gnathos()
         .arg("validate")
@@ -160,20 +181,7 @@ fn validate_allow_missing_equals_runs_on_the_reduced_sets() {
     let study = class(dir.path());
     let d = dir.path();
     // S3's file lacks 13R.
-    edited(
-        &observation(d, "S3"),
-        &["13R"],
-        false,
-        &d.join("landmarks/S3.no13r.json"),
-    );
-    let partial = manifest(
-        &study,
-        &[(
-            "landmarks/S3.O1.s1.json".into(),
-            "landmarks/S3.no13r.json".into(),
-        )],
-        "partial.toml",
-    );
+    let partial = with_edited(&study, "S3", &["13R"], false, "no13r", "partial.toml");
     // Every file marks 13R missing.
     let mut replace = Vec::new();
     for s in ["S1", "S2", "S3"] {
@@ -291,20 +299,7 @@ fn validate_allow_missing_compares_the_reference_pair_side_for_side() {
     let dir = tempfile::tempdir().unwrap();
     let study = class(dir.path());
     let d = dir.path();
-    edited(
-        &observation(d, "S2"),
-        &["7R"],
-        false,
-        &d.join("landmarks/S2.no7r.json"),
-    );
-    let partial = manifest(
-        &study,
-        &[(
-            "landmarks/S2.O1.s1.json".into(),
-            "landmarks/S2.no7r.json".into(),
-        )],
-        "partial.toml",
-    );
+    let partial = with_edited(&study, "S2", &["7R"], false, "no7r", "partial.toml");
     let out = validate(&partial, &d.join("refused"), &["--methods", "uniform"]);
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("7R"));
@@ -378,27 +373,22 @@ fn study_allow_missing_skips_and_lists_the_pairs_of_an_absent_landmark() {
     let dir = tempfile::tempdir().unwrap();
     let manifest_full = class(dir.path());
     let d = dir.path();
-    edited(
-        &observation(d, "S3"),
+    let partial = with_edited(
+        &manifest_full,
+        "S3",
         &["13R"],
         false,
-        &d.join("landmarks/S3.no13r.json"),
+        "no13r",
+        "partial.toml",
     );
-    edited(
-        &observation(d, "S3"),
+    let marked = with_edited(
+        &manifest_full,
+        "S3",
         &["13R"],
         true,
-        &d.join("landmarks/S3.null13r.json"),
+        "null13r",
+        "marked.toml",
     );
-    let swap = |to: &str, name: &str| {
-        manifest(
-            &manifest_full,
-            &[("landmarks/S3.O1.s1.json".into(), to.into())],
-            name,
-        )
-    };
-    let partial = swap("landmarks/S3.no13r.json", "partial.toml");
-    let marked = swap("landmarks/S3.null13r.json", "marked.toml");
     let out = study(&partial, &d.join("refused"), &[]);
     assert_eq!(out.status.code(), Some(1));
     let err = String::from_utf8_lossy(&out.stderr);

@@ -20,7 +20,9 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use gnathos_fit::landmark::evaluate::{leave_one_out, Evaluation};
-use gnathos_fit::landmark::{place_landmarks_on, LandmarkOptions, PreparedSurface, Template};
+use gnathos_fit::landmark::{
+    place_landmarks_on, LandmarkOptions, PreparedSurface, Template, TemplateFit,
+};
 use gnathos_mesh::nalgebra::Point3;
 use gnathos_mesh::{LandmarkSet, TriMesh, Units};
 use gnathos_synth::{generate, ClassSpec, GenerateOptions};
@@ -131,6 +133,24 @@ fn synthetic(
             (format!("{prefix}{}", i + 1), s.mesh, s.truth)
         })
         .collect()
+}
+
+/// Ends a detail line: each template's error at landmark `id` against the truth `t` after
+/// the rigid fit, the deformation and the refinement.
+fn print_template_errors(fits: &[TemplateFit], id: &str, t: Point3<f64>) {
+    let e = |q: [f64; 3]| (Point3::from(q) - t).norm();
+    for f in fits {
+        if let Some(p) = f.predictions.iter().find(|p| p.id == id) {
+            print!(
+                " | {} rigid {:.1} def {:.1} ref {:.1}",
+                f.template,
+                e(p.rigid),
+                e(p.deformed),
+                e(p.position)
+            );
+        }
+    }
+    println!();
 }
 
 fn main() {
@@ -368,20 +388,9 @@ fn main() {
                     if !c.id.starts_with("vts") {
                         continue;
                     }
-                    let e = |q: [f64; 3]| (Point3::from(q) - t).norm();
-                    print!("  {} {}: combined {:.2}", s.name, c.id, e(c.position));
-                    for f in &r.fits {
-                        if let Some(p) = f.predictions.iter().find(|p| p.id == c.id) {
-                            print!(
-                                " | {} rigid {:.1} def {:.1} ref {:.1}",
-                                f.template,
-                                e(p.rigid),
-                                e(p.deformed),
-                                e(p.position)
-                            );
-                        }
-                    }
-                    println!();
+                    let e = (Point3::from(c.position) - t).norm();
+                    print!("  {} {}: combined {e:.2}", s.name, c.id);
+                    print_template_errors(&r.fits, &c.id, t);
                 }
             }
         }
@@ -451,19 +460,7 @@ fn main() {
                         "  {name} {id}: combined {:.2}",
                         (Point3::from(c.position) - t).norm()
                     );
-                    for f in &r.fits {
-                        if let Some(p) = f.predictions.iter().find(|p| p.id == id) {
-                            let e = |q: [f64; 3]| (Point3::from(q) - t).norm();
-                            print!(
-                                " | {} rigid {:.1} def {:.1} ref {:.1}",
-                                f.template,
-                                e(p.rigid),
-                                e(p.deformed),
-                                e(p.position)
-                            );
-                        }
-                    }
-                    println!();
+                    print_template_errors(&r.fits, id, t);
                 }
             }
             let e = gnathos_fit::landmark::evaluate::score(&name, &r, &truth);
